@@ -1,0 +1,7 @@
+file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(hexembed ${app_srcs})
+target_link_libraries(hexembed PRIVATE hexembed::cad hexembed::embed hexembed::mesh hexembed::verify
+                      hexembed::quality hexembed::io hexembed::complete CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(hexembed PRIVATE HEXEMBED_VERSION="${PROJECT_VERSION}")
+hexembed_warnings(hexembed)
+install(TARGETS hexembed RUNTIME DESTINATION bin)

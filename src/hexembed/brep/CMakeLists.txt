@@ -1,0 +1,1 @@
+hexembed_module(brep DEPS hexembed::core PRIVATE_DEPS embree)

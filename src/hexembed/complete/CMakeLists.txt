@@ -1,0 +1,1 @@
+hexembed_module(complete DEPS hexembed::mesh)

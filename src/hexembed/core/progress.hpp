@@ -1,0 +1,18 @@
+#pragma once
+/// @file progress.hpp
+/// Progress and cancellation hook passed to every long-running stage (in the spirit of OpenVDB's
+/// interrupter): stages call it with their name and a fraction in [0, 1]; when it returns false the
+/// stage throws `Cancelled` at the next safe point.
+
+#include <functional>
+#include <string_view>
+
+namespace hexembed {
+
+/// Called as `progress(stage, fraction)`; return false to cancel. An empty function never cancels.
+using ProgressFn = std::function<bool(std::string_view stage, double fraction)>;
+
+/// Report progress; throws `Cancelled` if the hook returns false. No-op for an empty hook.
+void report_progress(const ProgressFn& progress, std::string_view stage, double fraction);
+
+}  // namespace hexembed

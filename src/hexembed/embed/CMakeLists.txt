@@ -1,0 +1,1 @@
+hexembed_module(embed DEPS hexembed::brep hexembed::grid)

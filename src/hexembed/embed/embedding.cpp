@@ -1,0 +1,25 @@
+#include "hexembed/embed/embedding.hpp"
+
+#include "hexembed/core/memory.hpp"
+
+#include <algorithm>
+
+namespace hexembed {
+
+Embedding::Embedding(const Grid& grid) : grid_(grid) {
+  const GridIndex n = grid.num_cells();
+  require_memory(static_cast<std::uint64_t>(n) * sizeof(VolumeId), "the grid's per-cell ownership array");
+  cell_owner_.assign(static_cast<std::size_t>(n), kNone);
+}
+
+GridIndex Embedding::count_owned_cells() const {
+  return static_cast<GridIndex>(std::count_if(cell_owner_.begin(), cell_owner_.end(), [](VolumeId v) { return v != kNone; }));
+}
+
+std::vector<std::pair<GridIndex, Index>> Embedding::sorted(const Map& m) {
+  std::vector<std::pair<GridIndex, Index>> out(m.begin(), m.end());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace hexembed

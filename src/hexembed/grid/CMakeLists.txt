@@ -1,0 +1,1 @@
+hexembed_module(grid DEPS hexembed::core)

@@ -1,0 +1,291 @@
+#include "hexembed/grid/grid.hpp"
+
+#include "hexembed/core/errors.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+
+namespace hexembed {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+int other1(int a) { return (a + 1) % 3; }
+int other2(int a) { return (a + 2) % 3; }
+
+}  // namespace
+
+Grid::Grid(const Vec3& origin, double h, const std::array<std::int64_t, 3>& cells, GridTransform transform)
+    : origin_(origin), h_(h), n_(cells), transform_(transform) {
+  if (!(h > 0.0) || !std::isfinite(h)) throw InvalidInput(fmt::format("grid: cell size {} is not positive", h));
+  for (auto n : cells)
+    if (n < 1) throw InvalidInput("grid: every dimension needs at least one cell");
+}
+
+std::array<GridIndex, 2> Grid::edge_nodes(GridIndex e) const {
+  const GridIndex n = base_node(e);
+  Int3 c = node_coord(n);
+  c[axis_of(e)] += 1;
+  return {n, node_id(c)};
+}
+
+std::array<GridIndex, 4> Grid::face_nodes(GridIndex f) const {
+  const GridIndex n = base_node(f);
+  const int a = axis_of(f), b = other1(a), d = other2(a);
+  const Int3 c = node_coord(n);
+  Int3 c1 = c, c2 = c, c3 = c;
+  c1[b] += 1;
+  c2[b] += 1;
+  c2[d] += 1;
+  c3[d] += 1;
+  return {n, node_id(c1), node_id(c2), node_id(c3)};
+}
+
+std::array<GridIndex, 2> Grid::face_cells(GridIndex f) const {
+  const int a = axis_of(f);
+  Int3 c = node_coord(base_node(f));
+  std::array<GridIndex, 2> out{kNoGrid, kNoGrid};
+  if (cell_in_range(c)) out[1] = cell_id(c);
+  c[a] -= 1;
+  if (cell_in_range(c)) out[0] = cell_id(c);
+  return out;
+}
+
+std::array<GridIndex, 4> Grid::edge_cells(GridIndex e) const {
+  const int a = axis_of(e), b = other1(a), d = other2(a);
+  const Int3 c = node_coord(base_node(e));
+  // Quadrants about +a, counter-clockwise from (+b,+d): (+,+), (-,+), (-,-), (+,-).
+  static constexpr int db[4] = {0, -1, -1, 0};
+  static constexpr int dd[4] = {0, 0, -1, -1};
+  std::array<GridIndex, 4> out{};
+  for (int q = 0; q < 4; ++q) {
+    Int3 x = c;
+    x[b] += db[q];
+    x[d] += dd[q];
+    out[q] = cell_in_range(x) ? cell_id(x) : kNoGrid;
+  }
+  return out;
+}
+
+std::array<GridIndex, 8> Grid::cell_nodes(GridIndex c) const {
+  const Int3 x = cell_coord(c);
+  const GridIndex n0 = node_id(x);
+  const GridIndex sx = 1, sy = n_[0] + 1, sz = (n_[0] + 1) * (n_[1] + 1);
+  return {n0, n0 + sx, n0 + sx + sy, n0 + sy, n0 + sz, n0 + sx + sz, n0 + sx + sy + sz, n0 + sy + sz};
+}
+
+std::array<GridIndex, 6> Grid::cell_faces(GridIndex c) const {
+  const Int3 x = cell_coord(c);
+  const GridIndex n0 = node_id(x);
+  const GridIndex sx = 1, sy = n_[0] + 1, sz = (n_[0] + 1) * (n_[1] + 1);
+  return {face_id(n0, 0), face_id(n0 + sx, 0), face_id(n0, 1), face_id(n0 + sy, 1), face_id(n0, 2), face_id(n0 + sz, 2)};
+}
+
+Vec3 Grid::cell_center(GridIndex c) const {
+  return node_position(cell_coord(c)) + Vec3::Constant(0.5 * h_);
+}
+
+Vec3 Grid::edge_midpoint(GridIndex e) const {
+  Vec3 p = node_position(base_node(e));
+  p[axis_of(e)] += 0.5 * h_;
+  return p;
+}
+
+Vec3 Grid::face_center(GridIndex f) const {
+  Vec3 p = node_position(base_node(f));
+  const int a = axis_of(f);
+  p[other1(a)] += 0.5 * h_;
+  p[other2(a)] += 0.5 * h_;
+  return p;
+}
+
+Int3 Grid::nearest_node(const Vec3& p) const {
+  Int3 out{};
+  for (int a = 0; a < 3; ++a) {
+    const double t = std::round((p[a] - origin_[a]) / h_);
+    out[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(t), 0, n_[a]);
+  }
+  return out;
+}
+
+Int3 Grid::containing_cell(const Vec3& p) const {
+  Int3 out{};
+  for (int a = 0; a < 3; ++a) {
+    const double t = std::floor((p[a] - origin_[a]) / h_);
+    out[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(t), 0, n_[a] - 1);
+  }
+  return out;
+}
+
+namespace {
+
+/// Volume of the box of `points` in the frame whose rows are `r` (model -> frame).
+double box_volume(const std::vector<Vec3>& points, const Eigen::Matrix3d& r) {
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const Vec3& p : points) {
+    const Vec3 q = r * p;
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const Vec3 s = hi - lo;
+  return s[0] * s[1] * s[2];
+}
+
+/// A proper rotation whose third row is `z` (unit) and first row is `x` projected off z.
+Eigen::Matrix3d frame_from(const Vec3& z, Vec3 x) {
+  x -= z * z.dot(x);
+  if (x.norm() < 1e-12) x = std::abs(z[0]) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  x -= z * z.dot(x);
+  x.normalize();
+  const Vec3 y = z.cross(x);
+  Eigen::Matrix3d r;
+  r.row(0) = x;
+  r.row(1) = y;
+  r.row(2) = z;
+  return r;
+}
+
+/// Best rotation about the frame's z axis (min box volume), by a coarse scan then refinement.
+Eigen::Matrix3d refine_about_z(const std::vector<Vec3>& points, const Eigen::Matrix3d& r0) {
+  auto rot = [&](double t) {
+    Eigen::Matrix3d rz = Eigen::AngleAxisd(t, Vec3::UnitZ()).toRotationMatrix().transpose();
+    return Eigen::Matrix3d(rz * r0);
+  };
+  double best_t = 0.0, best_v = box_volume(points, r0);
+  for (int i = 1; i < 90; ++i) {
+    const double t = (kPi / 2.0) * i / 90.0;
+    const double v = box_volume(points, rot(t));
+    if (v < best_v * (1 - 1e-12)) best_v = v, best_t = t;
+  }
+  double step = (kPi / 2.0) / 90.0;
+  for (int it = 0; it < 30; ++it) {
+    step *= 0.5;
+    for (double t : {best_t - step, best_t + step}) {
+      const double v = box_volume(points, rot(t));
+      if (v < best_v * (1 - 1e-12)) best_v = v, best_t = t;
+    }
+  }
+  return rot(best_t);
+}
+
+}  // namespace
+
+GridTransform aligning_transform(const std::vector<Vec3>& points, const std::vector<Vec3>& area_normals) {
+  GridTransform out;
+  if (points.size() < 4) return out;
+  // Step 1: candidate z axes: the principal axes of the points, and the dominant facet normals
+  // (area-weighted clusters of triangle normals: the planes of a machined part).
+  std::vector<Vec3> candidates;
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : points) cov += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  for (int a = 0; a < 3; ++a) candidates.push_back(es.eigenvectors().col(a).normalized());
+  {
+    struct Cluster { Vec3 n; double area; };
+    std::vector<Cluster> clusters;
+    for (const Vec3& an : area_normals) {
+      const double a = an.norm();
+      if (!(a > 0)) continue;
+      const Vec3 n = an / a;
+      bool merged = false;
+      for (auto& c : clusters) {
+        if (std::abs(c.n.normalized().dot(n)) > std::cos(2.0 * kPi / 180.0)) {
+          c.n += (c.n.dot(n) >= 0 ? 1.0 : -1.0) * an;
+          c.area += a;
+          merged = true;
+          break;
+        }
+      }
+      if (!merged && clusters.size() < 4096) clusters.push_back({an, a});
+    }
+    std::sort(clusters.begin(), clusters.end(), [](const Cluster& x, const Cluster& y) { return x.area > y.area; });
+    for (std::size_t i = 0; i < clusters.size() && i < 6; ++i) candidates.push_back(clusters[i].n.normalized());
+  }
+  // Step 2: for each candidate, the best rotation about it; keep the smallest box.
+  const double identity_volume = box_volume(points, Eigen::Matrix3d::Identity());
+  double best_v = identity_volume;
+  Eigen::Matrix3d best = Eigen::Matrix3d::Identity();
+  for (const Vec3& z : candidates) {
+    const Eigen::Matrix3d r = refine_about_z(points, frame_from(z, Vec3::UnitX()));
+    const double v = box_volume(points, r);
+    if (v < best_v) best_v = v, best = r;
+  }
+  // Keep the model as it is unless alignment gains at least 1% (an aligned model stays aligned).
+  if (best_v > 0.99 * identity_volume) return out;
+  // Step 3: snap the frame to the world axes it is closest to, so the result is not a needless
+  // permutation (rows ordered by which world axis they follow most, signs positive).
+  Eigen::Matrix3d snapped;
+  std::array<bool, 3> used{false, false, false};
+  for (int world = 0; world < 3; ++world) {
+    int pick = -1;
+    double best_dot = -1;
+    for (int r = 0; r < 3; ++r) {
+      if (used[r]) continue;
+      const double d = std::abs(best(r, world));
+      if (d > best_dot) best_dot = d, pick = r;
+    }
+    used[pick] = true;
+    snapped.row(world) = best.row(pick) * (best(pick, world) < 0 ? -1.0 : 1.0);
+  }
+  if (snapped.determinant() < 0) snapped.row(2) *= -1.0;
+  out.rotation = snapped;
+  out.translation = -(snapped * mean);
+  return out;
+}
+
+std::uint64_t estimate_grid_bytes(std::int64_t cells) {
+  // Dense storage: 4 bytes of volume id per cell, plus 1 byte of classification scratch per cell.
+  return static_cast<std::uint64_t>(cells) * 5ULL;
+}
+
+Grid make_grid(const std::vector<Vec3>& points, const std::vector<Vec3>& area_normals, const GridOptions& options) {
+  if (points.empty()) throw InvalidInput("grid: the model has no points");
+  for (const Vec3& p : points)
+    if (!p.allFinite()) throw InvalidInput("grid: the model has a non-finite coordinate");
+  if ((options.cell_size > 0) == (options.cells > 0))
+    throw InvalidInput("grid: give exactly one of a cell size or a number of cells");
+  if (options.cell_size < 0 || !std::isfinite(options.cell_size))
+    throw InvalidInput(fmt::format("grid: cell size {} is not positive", options.cell_size));
+  // Step 1: the frame.
+  const GridTransform transform = options.align ? aligning_transform(points, area_normals) : GridTransform{};
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const Vec3& p : points) {
+    const Vec3 q = transform.to_grid(p);
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const Vec3 size = hi - lo;
+  const double longest = size.maxCoeff();
+  if (!(longest > 0)) throw InvalidInput("grid: the model has zero extent");
+  // Step 2: the spacing.
+  double h = options.cell_size;
+  if (options.cells > 0) h = longest / static_cast<double>(options.cells);
+  if (!(h > 0) || longest / h > 1e7)
+    throw InvalidInput(fmt::format("grid: a cell size of {:g} gives {:.3g} cells along the longest side ({:g}); "
+                                   "that is not a usable resolution", h, longest / h, longest));
+  // Step 3: dimensions with padding, centred on the model's box.
+  std::array<std::int64_t, 3> n{};
+  Vec3 origin;
+  long double total = 1;
+  for (int a = 0; a < 3; ++a) {
+    const double inner = std::max(1.0, std::ceil(size[a] / h - 1e-9));
+    const auto pad = static_cast<std::int64_t>(std::ceil(options.padding_cells));
+    n[a] = static_cast<std::int64_t>(inner) + 2 * pad;
+    origin[a] = 0.5 * (lo[a] + hi[a]) - 0.5 * static_cast<double>(n[a]) * h;
+    total *= static_cast<long double>(n[a]);
+  }
+  if (total > static_cast<long double>(options.max_cells))
+    throw InvalidInput(fmt::format("grid: {}x{}x{} = {:.3g} cells is over the limit of {:.3g} cells", n[0], n[1], n[2],
+                                   static_cast<double>(total), static_cast<double>(options.max_cells)));
+  return Grid(origin, h, n, transform);
+}
+
+}  // namespace hexembed

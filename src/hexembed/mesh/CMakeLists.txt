@@ -1,0 +1,1 @@
+hexembed_module(mesh DEPS hexembed::embed)

@@ -1,0 +1,1 @@
+hexembed_module(quality DEPS hexembed::mesh)

@@ -1,0 +1,57 @@
+#pragma once
+/// @file verify.hpp
+/// Independent check that a hex mesh with ownership is topologically equivalent to its B-Rep
+/// (paper section 2: each B-Rep entity of dimension r owns one contiguous set of mesh entities of
+/// dimension r). Written apart from embed/ and sharing none of its code; it checks the same
+/// properties as ../shared/tools/hexcheck.py:
+///  - all hexes, no unused, duplicate or coincident nodes;
+///  - each volume's hexes face-connected, its boundary a closed 2-manifold (every edge in two faces,
+///    every node's link one cycle);
+///  - every boundary or interface quad of the hex mesh is a quad of exactly one surface and no other
+///    quad is one; each surface's quads edge-connected, its rim on the curves that bound it, every
+///    bounding curve fully along it;
+///  - edges where two surfaces meet lie on a curve; each curve one simple path between the nodes of
+///    its vertices (a cycle when closed); each vertex one node at the end of its curves;
+///  - node classification consistent with the elements each node lies on;
+///  - with a B-Rep: entity counts match, bounding curves per surface match, Euler characteristic
+///    of each surface patch equals that of its B-Rep surface, owned nodes near their entity.
+
+#include "hexembed/brep/query.hpp"
+#include "hexembed/mesh/hex_mesh.hpp"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace hexembed {
+
+/// Options of the checks.
+struct VerifyOptions {
+  double min_scaled_jacobian = -1e300;  ///< fail below this (default: report only)
+  /// With a B-Rep: matching tolerance in median hex edge lengths (as hexcheck's --tol-cells).
+  double tolerance_cells = 1.0;
+  /// With a B-Rep and > 0: fail when a surface/curve/vertex node lies farther than this many cells
+  /// from its entity (a finished mesh; as hexcheck's --max-dist-cells).
+  double max_distance_cells = 0.0;
+  /// Match mesh entities to B-Rep entities by geometry (true, for meshes from other tools) or take
+  /// mesh entity i as B-Rep entity i (false: hexembed's own meshes).
+  bool match_by_geometry = true;
+};
+
+/// The outcome: a list of failures (each one sentence) and figures.
+struct VerifyReport {
+  std::vector<std::string> failures;
+  std::map<std::string, double> figures;  ///< hexes, nodes, min_scaled_jacobian, ...
+  std::vector<int> surface_euler;         ///< per mesh surface, V - E + F of its quads
+
+  [[nodiscard]] bool ok() const { return failures.empty(); }
+};
+
+/// Checks the mesh on its own (its topology from `mesh.topology`).
+VerifyReport verify_mesh(const HexMesh& mesh, const VerifyOptions& options = {});
+
+/// `verify_mesh` plus matching against the B-Rep the mesh claims to represent.
+VerifyReport verify_against_brep(const HexMesh& mesh, const BRep& brep, const BRepQuery& query,
+                                 const VerifyOptions& options = {});
+
+}  // namespace hexembed

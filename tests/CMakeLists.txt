@@ -1,0 +1,54 @@
+include(GoogleTest)
+
+# One test executable per module: tests/unit/<module>/*.cpp (one test file per source file).
+function(hexembed_unit_tests module)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${module}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(test_${module} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+  target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(test_${module} PRIVATE hexembed::${module} ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(test_${module} PRIVATE
+    HEXEMBED_SHARED_DIR="${HEXEMBED_SHARED_DIR}"
+    HEXEMBED_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    HEXEMBED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+hexembed_unit_tests(core)
+hexembed_unit_tests(brep)
+hexembed_unit_tests(cad hexembed_occt)
+hexembed_unit_tests(grid)
+hexembed_unit_tests(embed hexembed::cad)
+hexembed_unit_tests(mesh hexembed::cad)
+hexembed_unit_tests(verify hexembed::io hexembed::embed hexembed::cad)
+hexembed_unit_tests(quality)
+hexembed_unit_tests(io hexembed::cad)
+hexembed_unit_tests(complete)
+
+# Corpus tier over ../shared/models: each test skips with a message when the folder is absent.
+file(GLOB corpus_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/*.cpp)
+if(corpus_srcs)
+  add_executable(test_corpus ${corpus_srcs} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+  target_include_directories(test_corpus PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(test_corpus PRIVATE hexembed::cad hexembed::embed hexembed::mesh hexembed::verify
+                        hexembed::io GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_corpus PRIVATE
+    HEXEMBED_SHARED_DIR="${HEXEMBED_SHARED_DIR}"
+    HEXEMBED_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    HEXEMBED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(test_corpus DISCOVERY_TIMEOUT 60 PROPERTIES LABELS corpus)
+endif()
+
+# Command-line tests: the CLI as a user runs it (exit codes, error lines, no partial output).
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_*.sh)
+foreach(t ${cli_tests})
+  get_filename_component(name ${t} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${t} $<TARGET_FILE:hexembed> ${HEXEMBED_SHARED_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+endforeach()
+
+if(HEXEMBED_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
