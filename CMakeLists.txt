@@ -34,6 +34,7 @@ add_subdirectory(src/hexembed/quality)
 add_subdirectory(src/hexembed/io)
 add_subdirectory(src/hexembed/complete)
 add_subdirectory(apps/hexembed)
+add_subdirectory(examples)
 
 if(HEXEMBED_BUILD_TESTS)
   enable_testing()

@@ -1,1 +1,124 @@
-int main() { return 0; }
+// hexembed: all-hexahedral meshing of CAD models by feature embedding in a Cartesian grid.
+// The command line maps library exceptions to exit codes: 0 ok, 1 meshing or check failed (with
+// per-entity diagnostics), 2 bad input or usage. Errors are one line on stderr.
+
+#include "commands.hpp"
+
+#include "hexembed/core/errors.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+
+#include <cstdio>
+#include <memory>
+#include <new>
+#include <thread>
+
+namespace {
+
+using namespace hexembed;
+using namespace hexembed::cli;
+
+int error_line(const std::string& what, int code) {
+  std::fputs(fmt::format("hexembed: error: {}\n", what).c_str(), stderr);
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hexembed " HEXEMBED_VERSION
+               ": all-hexahedral meshes of CAD models whose every vertex, curve, surface and volume owns its own\n"
+               "mesh entities (feature embedding in a Cartesian grid). Exit codes: 0 ok, 1 meshing or check failed,\n"
+               "2 bad input or usage.",
+               "hexembed"};
+  app.set_version_flag("--version", "hexembed " HEXEMBED_VERSION);
+  app.require_subcommand(1);
+  CommonOptions common;
+  app.add_flag("-q,--quiet", common.quiet, "No progress bar or informational lines");
+  app.add_option("--threads", common.threads, "Worker threads (0 = all cores); the output does not depend on it")
+      ->check(CLI::Range(0, 1024));
+
+  // --- mesh ---------------------------------------------------------------------------------------
+  MeshCommand mesh;
+  auto* m = app.add_subcommand("mesh", "Mesh a model (STEP, IGES, BREP, STL, OBJ, OFF, PLY) into hexahedra");
+  m->add_option("input", mesh.input, "The model file")->required();
+  m->add_option("-o,--output", mesh.outputs, "Output mesh, format by extension (.msh, .vtu); may repeat")->required();
+  auto* cs = m->add_option("--cell-size", mesh.cell_size, "Cell edge length in model units")
+                 ->check(CLI::PositiveNumber);
+  auto* cn = m->add_option("--cells", mesh.cells, "Cells along the longest side of the model's box")
+                 ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000}));
+  cs->excludes(cn);
+  m->add_option("--method", mesh.method,
+                "inout-inside: cells whose centre is inside (baseline); inout-intersect: inside plus cut cells (baseline)")
+      ->check(CLI::IsMember({"inout-inside", "inout-intersect"}))
+      ->capture_default_str();
+  m->add_option("--stage", mesh.stage, "base: the embedded grid itself")
+      ->check(CLI::IsMember({"base"}))
+      ->capture_default_str();
+  m->add_flag("--align", mesh.align, "Align the model's tightest bounding box with the grid first");
+  m->add_flag("--binary", mesh.binary, "Binary MSH instead of ASCII");
+  m->add_option("--feature-angle", mesh.feature_angle, "Triangle meshes: dihedral angle (degrees) of a feature edge")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
+  m->add_option("--deflection", mesh.deflection, "CAD tessellation chordal deflection (model units; default: cell/10)")
+      ->check(CLI::PositiveNumber);
+  m->add_option("--cell-budget", mesh.cell_budget, "Most cells the automatic resolution may choose")
+      ->check(CLI::Range(std::int64_t{1000}, std::int64_t{2'000'000'000}))
+      ->capture_default_str();
+  m->add_option("--report", mesh.report, "Write a JSON report (stage times, counts, peak memory)");
+
+  // --- info ---------------------------------------------------------------------------------------
+  InfoCommand info;
+  auto* i = app.add_subcommand("info", "Describe a model: entity counts, box, smallest feature, largest valence");
+  i->add_option("input", info.input, "The model file")->required();
+  i->add_flag("--json", info.json, "Print JSON instead of text");
+  i->add_option("--feature-angle", info.feature_angle, "Triangle meshes: feature angle in degrees")
+      ->check(CLI::Range(0.0, 180.0));
+
+  // --- check --------------------------------------------------------------------------------------
+  CheckCommand check;
+  auto* c = app.add_subcommand("check", "Check that a hex mesh (MSH 4.1) is topologically equivalent to its B-Rep");
+  c->add_option("mesh", check.mesh, "The mesh file (MSH 4.1 with $Entities)")->required();
+  c->add_option("--cad", check.cad, "The model the mesh was made from: match entities by geometry");
+  c->add_option("--min-sj", check.min_sj, "Fail below this minimum scaled Jacobian");
+  c->add_option("--tol-cells", check.tol_cells, "Matching tolerance in median hex edge lengths")->capture_default_str();
+  c->add_option("--max-dist-cells", check.max_dist_cells, "Fail when an owned node is farther from its entity");
+  c->add_flag("--json", check.json, "Also print the figures as JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return error_line(fmt::format("{} (see hexembed --help)", e.what()), 2);
+  }
+
+  const int threads = common.threads > 0 ? common.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  try {
+    if (m->parsed()) return run_mesh(mesh, common);
+    if (i->parsed()) return run_info(info, common);
+    if (c->parsed()) return run_check(check, common);
+  } catch (const InvalidInput& e) {
+    return error_line(e.what(), 2);
+  } catch (const IOError& e) {
+    return error_line(e.what(), 2);
+  } catch (const ResourceError& e) {
+    return error_line(e.what(), 2);
+  } catch (const TopologyError& e) {
+    return error_line(e.what(), 1);
+  } catch (const Cancelled&) {
+    return error_line("cancelled", 130);
+  } catch (const std::bad_alloc&) {
+    return error_line("out of memory (try a larger --cell-size)", 2);
+  } catch (const std::exception& e) {
+    return error_line(fmt::format("internal error: {}", e.what()), 1);
+  }
+  return 2;
+}

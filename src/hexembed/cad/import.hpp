@@ -14,6 +14,7 @@
 #include "hexembed/brep/brep.hpp"
 #include "hexembed/core/progress.hpp"
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -29,6 +30,9 @@ struct ImportOptions {
   double angular_deflection = 0.35;
   /// The cell size the model is meant for (model units), 0 = unknown.
   double cell_size = 0.0;
+  /// When cell_size is 0 and this is > 0: the model will be meshed with this many cells along the
+  /// longest side of its bounding box, so the importer takes cell_size = longest side / cells.
+  std::int64_t cells = 0;
   /// Triangle meshes: the dihedral angle (degrees) above which an edge is a feature.
   double feature_angle_deg = 30.0;
   /// Triangle meshes: points closer than this fraction of the bounding-box diagonal are welded.

@@ -1,0 +1,166 @@
+// `hexembed mesh`: import -> grid -> base grid (embedding) -> hex mesh -> verify -> write.
+
+#include "commands.hpp"
+#include "progress_bar.hpp"
+#include "run_report.hpp"
+
+#include "hexembed/brep/finalize.hpp"
+#include "hexembed/brep/measure.hpp"
+#include "hexembed/brep/query.hpp"
+#include "hexembed/cad/import.hpp"
+#include "hexembed/core/errors.hpp"
+#include "hexembed/core/memory.hpp"
+#include "hexembed/embed/inout.hpp"
+#include "hexembed/embed/resolution.hpp"
+#include "hexembed/grid/grid.hpp"
+#include "hexembed/io/write_mesh.hpp"
+#include "hexembed/mesh/from_embedding.hpp"
+#include "hexembed/verify/verify.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+
+namespace hexembed::cli {
+
+namespace {
+
+void say(const CommonOptions& common, const std::string& line) {
+  if (!common.quiet) std::fputs((line + "\n").c_str(), stderr);
+}
+
+/// Area-weighted triangle normals of every surface (for grid alignment).
+std::vector<Vec3> area_normals(const BRep& brep) {
+  std::vector<Vec3> out;
+  for (const Surface& s : brep.surfaces) {
+    for (const Triangle& t : s.triangles) {
+      const Vec3& a = brep.points[t[0]];
+      out.push_back(0.5 * (brep.points[t[1]] - a).cross(brep.points[t[2]] - a));
+    }
+  }
+  return out;
+}
+
+/// Points actually used by the B-Rep's triangles (the pool may hold unused ones).
+std::vector<Vec3> used_points(const BRep& brep) {
+  std::vector<char> used(brep.points.size(), 0);
+  for (const Surface& s : brep.surfaces)
+    for (const Triangle& t : s.triangles)
+      for (Index p : t) used[static_cast<std::size_t>(p)] = 1;
+  std::vector<Vec3> out;
+  for (std::size_t i = 0; i < used.size(); ++i)
+    if (used[i]) out.push_back(brep.points[i]);
+  return out;
+}
+
+}  // namespace
+
+int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
+  // Step 0: refuse unusable outputs before any work (unknown format, missing folder).
+  for (const auto& out : cmd.outputs) {
+    check_mesh_extension(out);
+    const auto dir = std::filesystem::path(out).parent_path();
+    if (!dir.empty() && !std::filesystem::is_directory(dir))
+      throw IOError(fmt::format("{}: folder {} does not exist", out, dir.string()));
+  }
+  ProgressBar bar(!common.quiet);
+  RunReport report;
+  report.data()["input"] = cmd.input;
+  report.data()["method"] = cmd.method;
+  report.data()["stage"] = cmd.stage;
+
+  // Step 1: import into a faceted B-Rep.
+  report.begin("import");
+  ImportOptions io;
+  io.cell_size = cmd.cell_size;
+  io.cells = cmd.cells;
+  io.deflection = cmd.deflection;
+  io.feature_angle_deg = cmd.feature_angle;
+  io.progress = bar.hook();
+  const BRep brep = import_model(cmd.input, io);
+  const BRepQuery query(brep);
+  report.data()["brep"] = {{"vertices", brep.num_vertices()}, {"curves", brep.num_curves()},
+                           {"surfaces", brep.num_surfaces()}, {"volumes", brep.num_volumes()}};
+
+  // Step 2: the grid (resolution from the user, or chosen from the B-Rep's features).
+  report.begin("grid");
+  GridOptions go;
+  go.align = cmd.align;
+  go.cell_size = cmd.cell_size;
+  go.cells = cmd.cells;
+  if (go.cell_size <= 0 && go.cells <= 0) {
+    const BRepStats stats = measure_brep(brep, query);
+    ResolutionOptions ro;
+    ro.cell_budget = cmd.cell_budget;
+    const ResolutionChoice choice = choose_resolution(stats, ro);
+    go.cell_size = choice.cell_size;
+    say(common, "hexembed: " + choice.reason);
+    report.data()["resolution"] = {{"cell_size", choice.cell_size}, {"reason", choice.reason}};
+  }
+  const Grid grid = make_grid(used_points(brep), area_normals(brep), go);
+  require_memory(estimate_grid_bytes(grid.num_cells()),
+                 fmt::format("a grid of {}x{}x{} cells", grid.cells()[0], grid.cells()[1], grid.cells()[2]));
+  report.data()["grid"] = {{"cells", {grid.cells()[0], grid.cells()[1], grid.cells()[2]}},
+                           {"cell_size", grid.spacing()}, {"aligned", !grid.transform().is_identity()}};
+
+  // Step 3: the base grid with ownership.
+  report.begin("embed");
+  Embedding embedding(grid);
+  InOutOptions opt;
+  opt.mode = cmd.method == "inout-intersect" ? InOutMode::InsideOrIntersected : InOutMode::Inside;
+  opt.progress = bar.hook();
+  const EmbedReport er = embed_inout(query, embedding, opt);
+  const bool baseline = true;
+
+  // Step 4: the hex mesh.
+  report.begin("mesh");
+  MeshFromEmbeddingOptions mo;
+  mo.progress = bar.hook();
+  const HexMesh mesh = mesh_from_embedding(brep, embedding, mo);
+  if (mesh.num_hexes() == 0)
+    throw TopologyError(fmt::format("{}: no cell of the grid lies in the model at cell size {:.4g}; use smaller cells",
+                                    cmd.input, grid.spacing()));
+
+  // Step 5: verify topological equivalence independently of how the mesh was made.
+  report.begin("verify");
+  VerifyOptions vo;
+  vo.match_by_geometry = false;
+  const VerifyReport vr = verify_against_brep(mesh, brep, query, vo);
+  bar.finish();
+
+  // Step 6: write every output (each atomically).
+  report.begin("write");
+  WriteOptions wo;
+  wo.msh.binary = cmd.binary;
+  for (const auto& out : cmd.outputs) write_mesh(mesh, out, wo);
+
+  report.data()["counts"] = {{"hexes", mesh.num_hexes()}, {"nodes", mesh.num_nodes()},
+                             {"quads", mesh.quads.size()}, {"lines", mesh.lines.size()}};
+  report.data()["verify"] = {{"ok", vr.ok()}, {"failures", vr.failures}, {"figures", vr.figures}};
+  std::vector<nlohmann::json> diags;
+  for (const auto& d : er.failures)
+    diags.push_back({{"entity", fmt::format("{} {}", dim_name(d.entity.dim), d.entity.id)},
+                     {"kind", d.kind},
+                     {"where", {d.where.x(), d.where.y(), d.where.z()}},
+                     {"reason", d.reason},
+                     {"suggested_cell_size", d.suggested_cell_size}});
+  report.data()["diagnostics"] = diags;
+  if (!cmd.report.empty()) report.write(cmd.report);
+
+  say(common, fmt::format("hexembed: {} hexes, {} nodes on a {}x{}x{} grid (cell {:.4g}) -> {}", mesh.num_hexes(),
+                          mesh.num_nodes(), grid.cells()[0], grid.cells()[1], grid.cells()[2], grid.spacing(),
+                          fmt::join(cmd.outputs, ", ")));
+  if (vr.ok()) {
+    say(common, "hexembed: topologically equivalent to the B-Rep (verified)");
+    return 0;
+  }
+  // A baseline makes no claim of equivalence: its failures are findings, not errors.
+  say(common, fmt::format("hexembed: {}: NOT topologically equivalent to the B-Rep ({} problems{}); first: {}",
+                          baseline ? "warning" : "error", vr.failures.size(),
+                          baseline ? ", as the paper predicts for in-out base grids" : "", vr.failures.front()));
+  return baseline ? 0 : 1;
+}
+
+}  // namespace hexembed::cli

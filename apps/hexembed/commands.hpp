@@ -1,0 +1,56 @@
+#pragma once
+/// @file commands.hpp
+/// The hexembed command line: one function per subcommand, each returning the process exit code
+/// (0 ok, 1 meshing/check failed with diagnostics, 2 bad input or usage). Library exceptions are
+/// mapped to exit codes in main.cpp.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hexembed::cli {
+
+/// Options shared by every subcommand.
+struct CommonOptions {
+  bool quiet = false;  ///< no progress bar, no informational lines (errors still go to stderr)
+  int threads = 0;     ///< 0 = all cores
+};
+
+/// `hexembed mesh INPUT -o OUT [-o OUT2 ...]`.
+struct MeshCommand {
+  std::string input;
+  std::vector<std::string> outputs;
+  double cell_size = 0.0;
+  std::int64_t cells = 0;
+  std::string method = "inout-inside";  ///< inout-inside | inout-intersect
+  std::string stage = "base";          ///< base | final
+  bool align = false;
+  bool binary = false;
+  double feature_angle = 30.0;
+  double deflection = 0.0;
+  std::int64_t cell_budget = 4'000'000;
+  std::string report;
+};
+
+/// `hexembed info INPUT`.
+struct InfoCommand {
+  std::string input;
+  bool json = false;
+  double feature_angle = 30.0;
+};
+
+/// `hexembed check MESH [--cad MODEL]`.
+struct CheckCommand {
+  std::string mesh;
+  std::string cad;
+  double min_sj = -1e300;
+  double tol_cells = 1.0;
+  double max_dist_cells = 0.0;
+  bool json = false;
+};
+
+int run_mesh(const MeshCommand& cmd, const CommonOptions& common);
+int run_info(const InfoCommand& cmd, const CommonOptions& common);
+int run_check(const CheckCommand& cmd, const CommonOptions& common);
+
+}  // namespace hexembed::cli

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Quick start: install what is missing, build, and mesh the bundled L-bracket with the default
+# settings, then check the result independently.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+bash scripts/build.sh
+mkdir -p out
+./build/hexembed mesh examples/lbracket.step -o out/lbracket.msh -o out/lbracket.vtu --report out/lbracket.json
+./build/hexembed check out/lbracket.msh --cad examples/lbracket.step || true
+echo "hexembed: wrote out/lbracket.msh (gmsh) and out/lbracket.vtu (ParaView); report in out/lbracket.json"
