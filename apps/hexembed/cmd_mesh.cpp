@@ -10,6 +10,7 @@
 #include "hexembed/cad/import.hpp"
 #include "hexembed/core/errors.hpp"
 #include "hexembed/core/memory.hpp"
+#include "hexembed/embed/embed_features.hpp"
 #include "hexembed/embed/inout.hpp"
 #include "hexembed/embed/resolution.hpp"
 #include "hexembed/grid/grid.hpp"
@@ -108,11 +109,18 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   // Step 3: the base grid with ownership.
   report.begin("embed");
   Embedding embedding(grid);
-  InOutOptions opt;
-  opt.mode = cmd.method == "inout-intersect" ? InOutMode::InsideOrIntersected : InOutMode::Inside;
-  opt.progress = bar.hook();
-  const EmbedReport er = embed_inout(query, embedding, opt);
-  const bool baseline = true;
+  const bool baseline = cmd.method != "embed";
+  EmbedReport er;
+  if (baseline) {
+    InOutOptions opt;
+    opt.mode = cmd.method == "inout-intersect" ? InOutMode::InsideOrIntersected : InOutMode::Inside;
+    opt.progress = bar.hook();
+    er = embed_inout(query, embedding, opt);
+  } else {
+    FeatureOptions fo;
+    fo.progress = bar.hook();
+    er = embed_features(query, embedding, fo);
+  }
 
   // Step 4: the hex mesh.
   report.begin("mesh");
@@ -130,11 +138,13 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   const VerifyReport vr = verify_against_brep(mesh, brep, query, vo);
   bar.finish();
 
-  // Step 6: write every output (each atomically).
+  // Step 6: write every output (each atomically); a failed embedding writes nothing unless asked.
+  const bool failed = !baseline && (!er.ok() || !vr.ok());
   report.begin("write");
   WriteOptions wo;
   wo.msh.binary = cmd.binary;
-  for (const auto& out : cmd.outputs) write_mesh(mesh, out, wo);
+  if (!failed || cmd.write_failed)
+    for (const auto& out : cmd.outputs) write_mesh(mesh, out, wo);
 
   report.data()["counts"] = {{"hexes", mesh.num_hexes()}, {"nodes", mesh.num_nodes()},
                              {"quads", mesh.quads.size()}, {"lines", mesh.lines.size()}};
@@ -149,6 +159,23 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   report.data()["diagnostics"] = diags;
   if (!cmd.report.empty()) report.write(cmd.report);
 
+  // Per-entity diagnostics: always on stderr (even with --quiet) when meshing failed.
+  for (const auto& d : er.failures) {
+    std::fputs(fmt::format("hexembed: {} {}: {} at ({:.4g}, {:.4g}, {:.4g}): {}{}\n", dim_name(d.entity.dim), d.entity.id,
+                           d.kind, d.where.x(), d.where.y(), d.where.z(), d.reason,
+                           d.suggested_cell_size > 0 ? fmt::format(" (try --cell-size {:.3g})", d.suggested_cell_size)
+                                                     : std::string())
+                   .c_str(),
+               stderr);
+  }
+  if (failed) {
+    std::fputs(fmt::format("hexembed: meshing failed: {} entities could not be embedded, {} verifier findings{}\n",
+                           er.failures.size(), vr.failures.size(),
+                           vr.failures.empty() ? std::string() : "; first: " + vr.failures.front())
+                   .c_str(),
+               stderr);
+    return 1;
+  }
   say(common, fmt::format("hexembed: {} hexes, {} nodes on a {}x{}x{} grid (cell {:.4g}) -> {}", mesh.num_hexes(),
                           mesh.num_nodes(), grid.cells()[0], grid.cells()[1], grid.cells()[2], grid.spacing(),
                           fmt::join(cmd.outputs, ", ")));

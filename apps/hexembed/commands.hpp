@@ -22,7 +22,7 @@ struct MeshCommand {
   std::vector<std::string> outputs;
   double cell_size = 0.0;
   std::int64_t cells = 0;
-  std::string method = "inout-inside";  ///< inout-inside | inout-intersect
+  std::string method = "embed";  ///< embed | inout-inside | inout-intersect
   std::string stage = "base";          ///< base | final
   bool align = false;
   bool binary = false;
@@ -30,6 +30,7 @@ struct MeshCommand {
   double deflection = 0.0;
   std::int64_t cell_budget = 4'000'000;
   std::string report;
+  bool write_failed = false;  ///< also write the mesh when embedding failed (for inspection)
 };
 
 /// `hexembed info INPUT`.

@@ -51,8 +51,9 @@ int main(int argc, char** argv) {
                  ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000}));
   cs->excludes(cn);
   m->add_option("--method", mesh.method,
-                "inout-inside: cells whose centre is inside (baseline); inout-intersect: inside plus cut cells (baseline)")
-      ->check(CLI::IsMember({"inout-inside", "inout-intersect"}))
+                "embed: the paper's feature embedding; inout-inside: cells whose centre is inside (baseline); "
+                "inout-intersect: inside plus cut cells (baseline)")
+      ->check(CLI::IsMember({"embed", "inout-inside", "inout-intersect"}))
       ->capture_default_str();
   m->add_option("--stage", mesh.stage, "base: the embedded grid itself")
       ->check(CLI::IsMember({"base"}))
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(std::int64_t{1000}, std::int64_t{2'000'000'000}))
       ->capture_default_str();
   m->add_option("--report", mesh.report, "Write a JSON report (stage times, counts, peak memory)");
+  m->add_flag("--write-failed", mesh.write_failed, "Write the mesh even when embedding failed (to inspect it)");
 
   // --- info ---------------------------------------------------------------------------------------
   InfoCommand info;

@@ -13,7 +13,7 @@ Embedding::Embedding(const Grid& grid) : grid_(grid) {
 }
 
 GridIndex Embedding::count_owned_cells() const {
-  return static_cast<GridIndex>(std::count_if(cell_owner_.begin(), cell_owner_.end(), [](VolumeId v) { return v != kNone; }));
+  return static_cast<GridIndex>(std::count_if(cell_owner_.begin(), cell_owner_.end(), [](VolumeId v) { return v >= 0; }));
 }
 
 std::vector<std::pair<GridIndex, Index>> Embedding::sorted(const Map& m) {

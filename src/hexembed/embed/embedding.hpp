@@ -18,6 +18,10 @@
 
 namespace hexembed {
 
+/// Cell label for a cell that a stage has decided is in no volume (outside the model): unlike
+/// kNone (undecided), later stages must not put it into a volume.
+inline constexpr VolumeId kExcluded = -2;
+
 /// Ownership of a grid's entities. Memory: 4 bytes per cell plus ~40 bytes per owned node/edge/face.
 class Embedding {
  public:
@@ -29,6 +33,7 @@ class Embedding {
   [[nodiscard]] const Grid& grid() const { return grid_; }
 
   // --- cells (dense) ----------------------------------------------------------------------------
+  /// The volume owning cell c; kNone when undecided, kExcluded when decided to be outside.
   [[nodiscard]] VolumeId cell_owner(GridIndex c) const { return cell_owner_[static_cast<std::size_t>(c)]; }
   void set_cell_owner(GridIndex c, VolumeId v) { cell_owner_[static_cast<std::size_t>(c)] = v; }
   [[nodiscard]] const std::vector<VolumeId>& cell_owners() const { return cell_owner_; }
@@ -62,7 +67,7 @@ class Embedding {
   [[nodiscard]] std::vector<std::pair<GridIndex, Index>> sorted_edges() const { return sorted(edge_owner_); }
   [[nodiscard]] std::vector<std::pair<GridIndex, Index>> sorted_faces() const { return sorted(face_owner_); }
 
-  /// Number of cells owned by any volume.
+  /// Number of cells owned by a volume (owner >= 0).
   [[nodiscard]] GridIndex count_owned_cells() const;
 
  private:

@@ -1,0 +1,272 @@
+#include "hexembed/embed/curve_cells.hpp"
+
+#include "hexembed/core/errors.hpp"
+#include "hexembed/embed/edge_star.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+namespace hexembed {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Angle of the quadrant centres (Grid::edge_cells order) and face directions about an edge.
+double quadrant_angle(int q) { return (45.0 + 90.0 * ((q % 4 + 4) % 4)) * kPi / 180.0; }
+
+double angle_diff(double a, double b) {
+  double d = std::fmod(std::abs(a - b), 2 * kPi);
+  return d > kPi ? 2 * kPi - d : d;
+}
+
+/// Angle of a grid-space vector projected on the plane normal to `axis`, in [0, 2pi), measured
+/// from the +b axis towards +c (b = axis+1, c = axis+2).
+double angle_about(const Vec3& v, int axis) {
+  const int b = (axis + 1) % 3, c = (axis + 2) % 3;
+  double t = std::atan2(v[c], v[b]);
+  if (t < 0) t += 2 * kPi;
+  return t;
+}
+
+Vec3 unit_or_zero(const Vec3& v) {
+  const double n = v.norm();
+  return n > 0 ? Vec3(v / n) : Vec3::Zero();
+}
+
+}  // namespace
+
+int ideal_count(double theta) {
+  if (theta <= 0.75 * kPi) return 1;
+  if (theta <= 1.25 * kPi) return 2;
+  return 3;
+}
+
+CurveSides::CurveSides(const BRep& brep) : brep_(brep) {
+  // Step 1: every curve segment as an undirected key.
+  std::map<std::pair<Index, Index>, std::vector<std::pair<CurveId, Index>>> segs;
+  sides_.resize(static_cast<std::size_t>(brep.num_curves()));
+  for (CurveId c = 0; c < brep.num_curves(); ++c) {
+    const Curve& cv = brep.curves[static_cast<std::size_t>(c)];
+    sides_[static_cast<std::size_t>(c)].resize(cv.points.size() > 0 ? cv.points.size() - 1 : 0);
+    for (std::size_t i = 0; i + 1 < cv.points.size(); ++i) {
+      const Index a = cv.points[i], b = cv.points[i + 1];
+      segs[{std::min(a, b), std::max(a, b)}].emplace_back(c, static_cast<Index>(i));
+    }
+  }
+  // Step 2: the triangles on each segment.
+  for (SurfaceId s = 0; s < brep.num_surfaces(); ++s) {
+    const auto& tris = brep.surfaces[static_cast<std::size_t>(s)].triangles;
+    for (std::size_t t = 0; t < tris.size(); ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const Index a = tris[t][k], b = tris[t][(k + 1) % 3];
+        auto it = segs.find({std::min(a, b), std::max(a, b)});
+        if (it == segs.end()) continue;
+        for (const auto& [c, i] : it->second)
+          sides_[static_cast<std::size_t>(c)][static_cast<std::size_t>(i)].emplace_back(s, static_cast<Index>(t));
+      }
+    }
+  }
+}
+
+DihedralFrame CurveSides::frame(const BRepQuery& query, CurveId c, VolumeId v, const Vec3& p) const {
+  const CurvePoint cp = query.closest_on_curve(c, p);
+  const Curve& cv = brep_.curves[static_cast<std::size_t>(c)];
+  const auto& on = sides_[static_cast<std::size_t>(c)][static_cast<std::size_t>(cp.segment)];
+  DihedralFrame f;
+  f.tangent = cp.tangent;
+  const Vec3 pa = brep_.points[static_cast<std::size_t>(cv.points[static_cast<std::size_t>(cp.segment)])];
+  // Step 1: per surface of v on this segment, the direction into it and its normal pointing out of v.
+  struct Side {
+    SurfaceId s;
+    Vec3 into, out_normal;
+  };
+  std::vector<Side> found;
+  for (const auto& [s, t] : on) {
+    const Surface& sf = brep_.surfaces[static_cast<std::size_t>(s)];
+    if (sf.inner != v && sf.outer != v) continue;
+    const Triangle& tri = sf.triangles[static_cast<std::size_t>(t)];
+    const Vec3& x0 = brep_.points[static_cast<std::size_t>(tri[0])];
+    const Vec3& x1 = brep_.points[static_cast<std::size_t>(tri[1])];
+    const Vec3& x2 = brep_.points[static_cast<std::size_t>(tri[2])];
+    Vec3 n = unit_or_zero((x1 - x0).cross(x2 - x0));
+    if (sf.inner != v) n = -n;  // v is on the normal's side: its outward normal is the opposite
+    // the triangle corner that is not on the segment
+    Vec3 third = x0;
+    for (Index k : tri) {
+      bool on_segment = false;
+      for (std::size_t j = static_cast<std::size_t>(cp.segment); j <= static_cast<std::size_t>(cp.segment) + 1; ++j)
+        on_segment |= (k == cv.points[j]);
+      if (!on_segment) third = brep_.points[static_cast<std::size_t>(k)];
+    }
+    Vec3 into = third - pa;
+    into -= f.tangent * f.tangent.dot(into);
+    found.push_back({s, unit_or_zero(into), n});
+  }
+  if (found.size() != 2)
+    throw TopologyError(fmt::format("curve {}: {} surfaces of volume {} along it (expected 2)", c, found.size(), v));
+  f.a = found[0].s;
+  f.b = found[1].s;
+  f.into_a = found[0].into;
+  f.into_b = found[1].into;
+  // Step 2: the interior angle: rotate from into_a towards the inside of v (against a's outward normal).
+  const Vec3 e1 = f.into_a;
+  Vec3 e2 = -found[0].out_normal;
+  e2 -= f.tangent * f.tangent.dot(e2);
+  e2 -= e1 * e1.dot(e2);
+  e2 = unit_or_zero(e2);
+  double phi = std::atan2(f.into_b.dot(e2), f.into_b.dot(e1));
+  if (phi <= 0) phi += 2 * kPi;
+  f.theta = phi;
+  f.bisector = std::cos(0.5 * phi) * e1 + std::sin(0.5 * phi) * e2;
+  return f;
+}
+
+std::array<CellRun, 12> ranked_runs(const DihedralFrame& g, int axis) {
+  const int j = ideal_count(g.theta);
+  const double psi = angle_about(g.bisector, axis);
+  struct Scored {
+    CellRun run;
+    double score;
+  };
+  std::vector<Scored> all;
+  for (int count = 1; count <= 3; ++count) {
+    for (int first = 0; first < 4; ++first) {
+      const double centre = quadrant_angle(first) + 0.5 * (count - 1) * kPi / 2;
+      all.push_back({{first, count}, 10.0 * std::abs(count - j) + angle_diff(centre, psi)});
+    }
+  }
+  std::stable_sort(all.begin(), all.end(), [](const Scored& a, const Scored& b) { return a.score < b.score; });
+  std::array<CellRun, 12> out{};
+  for (std::size_t i = 0; i < 12; ++i) out[i] = all[i].run;
+  return out;
+}
+
+CellRun ideal_run(const DihedralFrame& g, int axis) { return ranked_runs(g, axis)[0]; }
+
+std::array<GridIndex, 2> run_faces(const Grid& grid, GridIndex edge, const CellRun& run) {
+  const std::array<GridIndex, 4> faces = edge_faces(grid, edge);
+  return {faces[static_cast<std::size_t>(run.first % 4)], faces[static_cast<std::size_t>((run.first + run.count) % 4)]};
+}
+
+EmbedReport embed_curve_cells(const BRepQuery& query, const CurveEmbedding& curves, Embedding& embedding,
+                              const CurveCellOptions& options) {
+  const BRep& brep = query.brep();
+  const Grid& grid = embedding.grid();
+  const GridTransform& tf = grid.transform();
+  EmbedReport report;
+  const CurveSides sides(brep);
+
+  // Step 1: every curve edge with its frame, ranked by how well its direction matches the curve
+  // tangent (the paper's rule for conflicts at 90-degree turns).
+  struct EdgeJob {
+    CurveId curve;
+    GridIndex edge;
+    double alignment;
+    VolumeId volume;
+    DihedralFrame frame;  // grid space
+  };
+  std::vector<EdgeJob> jobs;
+  std::vector<bool> failed(static_cast<std::size_t>(brep.num_curves()), false);
+  auto fail = [&](CurveId c, GridIndex e, const std::string& kind, const std::string& reason) {
+    if (failed[static_cast<std::size_t>(c)]) return;
+    failed[static_cast<std::size_t>(c)] = true;
+    EntityDiagnostic d;
+    d.entity = {Dim::Curve, c};
+    d.kind = kind;
+    d.where = tf.to_model(grid.edge_midpoint(e));
+    d.reason = reason;
+    d.suggested_cell_size = 0.5 * grid.spacing();
+    report.failures.push_back(d);
+  };
+  for (CurveId c = 0; c < brep.num_curves(); ++c) {
+    const CurvePath& path = curves.paths[static_cast<std::size_t>(c)];
+    if (path.empty()) continue;
+    const auto& surfs = brep.curves[static_cast<std::size_t>(c)].surfaces;
+    if (surfs.empty()) continue;
+    const VolumeId v = brep.surfaces[static_cast<std::size_t>(surfs[0])].inner != kNone
+                           ? brep.surfaces[static_cast<std::size_t>(surfs[0])].inner
+                           : brep.surfaces[static_cast<std::size_t>(surfs[0])].outer;
+    for (GridIndex e : path.edges) {
+      const Vec3 mid = tf.to_model(grid.edge_midpoint(e));
+      DihedralFrame f;
+      try {
+        f = sides.frame(query, c, v, mid);
+      } catch (const TopologyError& err) {
+        fail(c, e, "not two-sided", err.what());
+        break;
+      }
+      DihedralFrame g = f;
+      g.tangent = tf.vector_to_grid(f.tangent);
+      g.into_a = tf.vector_to_grid(f.into_a);
+      g.into_b = tf.vector_to_grid(f.into_b);
+      g.bisector = tf.vector_to_grid(f.bisector);
+      const double align = std::abs(g.tangent[Grid::axis_of(e)]);
+      jobs.push_back({c, e, align, v, g});
+    }
+  }
+  std::stable_sort(jobs.begin(), jobs.end(), [](const EdgeJob& x, const EdgeJob& y) {
+    if (x.alignment != y.alignment) return x.alignment > y.alignment;
+    return x.edge < y.edge;
+  });
+
+  // Step 2: per edge, the best run compatible with the cells decided so far; claim cells and faces.
+  std::size_t done = 0;
+  for (const EdgeJob& job : jobs) {
+    if (++done % 4096 == 0)
+      report_progress(options.progress, "curve cells", static_cast<double>(done) / static_cast<double>(jobs.size()));
+    if (failed[static_cast<std::size_t>(job.curve)]) continue;
+    const int axis = Grid::axis_of(job.edge);
+    const std::array<GridIndex, 4> cells = grid.edge_cells(job.edge);
+    // Which side of the run each surface takes: rotating counter-clockwise about +axis from the face
+    // before the run to the face after it matches rotating from into_a to into_b through the volume.
+    Vec3 ax = Vec3::Zero();
+    ax[axis] = 1;
+    const bool a_first = job.frame.into_a.cross(job.frame.bisector).dot(ax) >= 0;
+    bool placed = false;
+    for (const CellRun& run : ranked_runs(job.frame, axis)) {
+      bool ok = true;
+      for (int q = 0; q < 4 && ok; ++q) {
+        const bool in = ((q - run.first + 4) % 4) < run.count;
+        const GridIndex cell = cells[static_cast<std::size_t>(q)];
+        if (cell == kNoGrid) {
+          ok = !in;
+          continue;
+        }
+        const VolumeId now = embedding.cell_owner(cell);
+        ok = now == kNone || (in ? now == job.volume : now != job.volume);
+      }
+      if (!ok) continue;
+      const std::array<GridIndex, 2> faces = run_faces(grid, job.edge, run);
+      const SurfaceId s0 = a_first ? job.frame.a : job.frame.b;
+      const SurfaceId s1 = a_first ? job.frame.b : job.frame.a;
+      if (faces[0] == kNoGrid || faces[1] == kNoGrid) continue;
+      const SurfaceId o0 = embedding.face_owner(faces[0]), o1 = embedding.face_owner(faces[1]);
+      if ((o0 != kNone && o0 != s0) || (o1 != kNone && o1 != s1)) continue;
+      for (int q = 0; q < 4; ++q) {
+        const GridIndex cell = cells[static_cast<std::size_t>(q)];
+        if (cell == kNoGrid || embedding.cell_owner(cell) != kNone) continue;
+        embedding.set_cell_owner(cell, ((q - run.first + 4) % 4) < run.count ? job.volume : kExcluded);
+      }
+      embedding.claim_face(faces[0], s0);
+      embedding.claim_face(faces[1], s1);
+      placed = true;
+      break;
+    }
+    if (!placed) {
+      fail(job.curve, job.edge, "cell conflict",
+           "no arrangement of the cells around one of its grid edges agrees with the cells and faces already "
+           "chosen nearby (the curve is closer to another feature than the cell size allows)");
+    }
+  }
+  std::sort(report.failures.begin(), report.failures.end(),
+            [](const EntityDiagnostic& a, const EntityDiagnostic& b) { return a.entity.id < b.entity.id; });
+  report_progress(options.progress, "curve cells", 1.0);
+  return report;
+}
+
+}  // namespace hexembed

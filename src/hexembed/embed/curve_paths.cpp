@@ -1,0 +1,356 @@
+#include "hexembed/embed/curve_paths.hpp"
+
+#include "hexembed/brep/finalize.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace hexembed {
+
+namespace {
+
+/// Direction d in 0..5: +x, -x, +y, -y, +z, -z.
+int dir_axis(int d) { return d / 2; }
+int dir_sign(int d) { return d % 2 == 0 ? 1 : -1; }
+Vec3 dir_vector(int d) {
+  Vec3 v = Vec3::Zero();
+  v[dir_axis(d)] = dir_sign(d);
+  return v;
+}
+
+/// Neighbour of node n in direction d, or kNoGrid off the grid.
+GridIndex step(const Grid& grid, GridIndex n, int d) {
+  Int3 c = grid.node_coord(n);
+  c[dir_axis(d)] += dir_sign(d);
+  return grid.node_in_range(c) ? grid.node_id(c) : kNoGrid;
+}
+
+/// The grid edge between node n and its neighbour in direction d.
+GridIndex edge_towards(const Grid& grid, GridIndex n, int d) {
+  const GridIndex m = step(grid, n, d);
+  if (m == kNoGrid) return kNoGrid;
+  return Grid::edge_id(dir_sign(d) > 0 ? n : m, dir_axis(d));
+}
+
+/// Direction of the step from node a to its neighbour b.
+int dir_between(const Grid& grid, GridIndex a, GridIndex b) {
+  const Int3 ca = grid.node_coord(a), cb = grid.node_coord(b);
+  for (int ax = 0; ax < 3; ++ax) {
+    if (cb[ax] == ca[ax] + 1) return 2 * ax;
+    if (cb[ax] == ca[ax] - 1) return 2 * ax + 1;
+  }
+  return -1;
+}
+
+/// Geometry of one curve as the search needs it, with memoised closest-point queries.
+class CurveField {
+ public:
+  CurveField(const BRepQuery& q, const Grid& g, CurveId c) : query_(q), grid_(g), curve_(c) {
+    length_ = curve_length(q.brep(), c);
+  }
+  double length() const { return length_; }
+  /// Closest point on the curve to a grid-space point (distance in model units = grid units).
+  CurvePoint at(const Vec3& grid_point) const {
+    return query_.closest_on_curve(curve_, grid_.transform().to_model(grid_point));
+  }
+  const CurvePoint& node(GridIndex n) {
+    auto it = nodes_.find(n);
+    if (it != nodes_.end()) return it->second;
+    return nodes_.emplace(n, at(grid_.node_position(n))).first->second;
+  }
+  const CurvePoint& edge(GridIndex e) {
+    auto it = edges_.find(e);
+    if (it != edges_.end()) return it->second;
+    return edges_.emplace(e, at(grid_.edge_midpoint(e))).first->second;
+  }
+  Vec3 tangent_in_grid(const CurvePoint& p) const { return grid_.transform().vector_to_grid(p.tangent); }
+
+ private:
+  const BRepQuery& query_;
+  const Grid& grid_;
+  CurveId curve_;
+  double length_ = 0;
+  std::unordered_map<GridIndex, CurvePoint> nodes_, edges_;
+};
+
+/// One curve's search problem.
+struct Endpoints {
+  GridIndex start_node = kNoGrid;  ///< vertex node (or chosen start node of a vertex-less closed curve)
+  GridIndex end_node = kNoGrid;
+  GridIndex source = kNoGrid;      ///< far node of the start edge
+  GridIndex target = kNoGrid;      ///< far node of the end edge (== end_node for a vertex-less closed curve)
+  int start_dir = -1;              ///< direction start_node -> source
+  int end_dir = -1;                ///< direction target -> end_node (-1: any, vertex-less closed curve)
+};
+
+/// Owned edges of curve c at node n, as directions from n.
+std::vector<int> owned_dirs(const Grid& grid, const Embedding& emb, GridIndex n, CurveId c) {
+  std::vector<int> out;
+  for (int d = 0; d < 6; ++d) {
+    const GridIndex e = edge_towards(grid, n, d);
+    if (e != kNoGrid && emb.edge_owner(e) == c) out.push_back(d);
+  }
+  return out;
+}
+
+/// The search: shortest path over (node, incoming direction) states from `source` to `target`.
+/// Returns the node sequence source..target (empty when none).
+std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoints& ends,
+                              const std::unordered_set<GridIndex>& blocked, double tube, bool closed_no_vertex,
+                              const CurvePathOptions& o) {
+  const double h = grid.spacing();
+  const double len = field.length();
+  using Key = std::int64_t;  // node * 8 + incoming direction
+  auto key = [](GridIndex n, int d) { return n * 8 + d; };
+  std::unordered_map<Key, double> dist;
+  std::unordered_map<Key, Key> parent;
+  using Item = std::pair<double, Key>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
+  const Key k0 = key(ends.source, ends.start_dir);
+  dist[k0] = 0;
+  pq.emplace(0.0, k0);
+  Key best_end = -1;
+  double best_cost = std::numeric_limits<double>::infinity();
+  std::size_t expanded = 0;
+  const std::size_t max_expanded = 4'000'000;
+  while (!pq.empty()) {
+    auto [cost, k] = pq.top();
+    pq.pop();
+    if (cost > dist[k] || cost >= best_cost) continue;
+    if (++expanded > max_expanded) break;
+    const GridIndex n = k / 8;
+    const int din = static_cast<int>(k % 8);
+    const double s_here = field.node(n).arc_length;
+    // Reaching the target: add the turn into the fixed end edge.
+    if (n == ends.target && k != k0) {
+      const double total = cost + ((ends.end_dir >= 0 && ends.end_dir != din) ? o.turn_weight : 0.0);
+      if (total < best_cost) best_cost = total, best_end = k;
+      continue;
+    }
+    if (n == ends.target && ends.source == ends.target) {
+      best_cost = cost, best_end = k;
+      continue;
+    }
+    for (int d = 0; d < 6; ++d) {
+      if (din < 6 && d == (din ^ 1)) continue;  // no immediate reversal
+      const GridIndex m = step(grid, n, d);
+      if (m == kNoGrid) continue;
+      const bool is_target = m == ends.target;
+      if (!is_target && blocked.count(m)) continue;
+      if (m == ends.source) continue;
+      const CurvePoint& pm = field.node(m);
+      if (!is_target && pm.distance > tube) continue;
+      // Progress along the curve: no going back, no jumps (closest points far apart on the curve).
+      double ds = pm.arc_length - s_here;
+      if (closed_no_vertex && is_target) ds = (len - s_here) + pm.arc_length;
+      if (ds < -0.75 * h || ds > 3.0 * h) continue;
+      const GridIndex e = edge_towards(grid, n, d);
+      const CurvePoint& pe = field.edge(e);
+      const double align = dir_vector(d).dot(field.tangent_in_grid(pe));  // V_M . V_G of eq. 1
+      const double dn = pe.distance / h;
+      const double c = 1.0 + o.distance_weight * dn * dn + o.alignment_weight * (1.0 - align) +
+                       (din < 6 && d != din ? o.turn_weight : 0.0);
+      const Key km = key(m, d);
+      const double nc = cost + c;
+      auto it = dist.find(km);
+      if (it == dist.end() || nc < it->second) {
+        dist[km] = nc;
+        parent[km] = k;
+        pq.emplace(nc, km);
+      }
+    }
+  }
+  std::vector<GridIndex> nodes;
+  if (best_end < 0) return nodes;
+  for (Key k = best_end;; k = parent.at(k)) {
+    nodes.push_back(k / 8);
+    if (k == k0) break;
+  }
+  std::reverse(nodes.begin(), nodes.end());
+  return nodes;
+}
+
+}  // namespace
+
+std::vector<GridIndex> vertex_nodes(const BRep& brep, const Embedding& embedding) {
+  std::vector<GridIndex> out(static_cast<std::size_t>(brep.num_vertices()), kNoGrid);
+  for (const auto& [n, v] : embedding.sorted_nodes())
+    if (v >= 0 && v < brep.num_vertices()) out[static_cast<std::size_t>(v)] = n;
+  return out;
+}
+
+EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, CurveEmbedding& out,
+                              const CurvePathOptions& options) {
+  const BRep& brep = query.brep();
+  const Grid& grid = embedding.grid();
+  const double h = grid.spacing();
+  EmbedReport report;
+  out.paths.assign(static_cast<std::size_t>(brep.num_curves()), {});
+  const std::vector<GridIndex> vnode = vertex_nodes(brep, embedding);
+
+  // Step 1: the end edges of every curve (from the vertex stage), reserved before any search so that
+  // no curve's path runs through another curve's first or last node.
+  std::vector<Endpoints> ends(static_cast<std::size_t>(brep.num_curves()));
+  std::vector<bool> usable(static_cast<std::size_t>(brep.num_curves()), true);
+  std::unordered_set<GridIndex> blocked;  // nodes of vertices and of curve paths (collision-free)
+  for (GridIndex n : vnode)
+    if (n != kNoGrid) blocked.insert(n);
+  auto fail = [&](CurveId c, const std::string& kind, const std::string& reason) {
+    const Curve& cv = brep.curves[static_cast<std::size_t>(c)];
+    EntityDiagnostic d;
+    d.entity = {Dim::Curve, c};
+    d.kind = kind;
+    d.where = brep.points[static_cast<std::size_t>(cv.points[cv.points.size() / 2])];
+    d.reason = reason;
+    d.suggested_cell_size = 0.5 * h;
+    report.failures.push_back(d);
+    usable[static_cast<std::size_t>(c)] = false;
+  };
+  for (CurveId c = 0; c < brep.num_curves(); ++c) {
+    const Curve& cv = brep.curves[static_cast<std::size_t>(c)];
+    Endpoints& e = ends[static_cast<std::size_t>(c)];
+    if (cv.start == kNone) {
+      // A closed curve without a vertex: start at the free node nearest its first point, leaving
+      // along the grid direction that best matches the curve there (eq. 1's V_M . V_G).
+      const Vec3 p0 = grid.transform().to_grid(brep.points[static_cast<std::size_t>(cv.points[0])]);
+      const Vec3 p1 = grid.transform().to_grid(brep.points[static_cast<std::size_t>(cv.points[1])]);
+      GridIndex n0 = grid.node_id(grid.nearest_node(p0));
+      if (blocked.count(n0)) {
+        fail(c, "collision", "the grid node nearest to this closed curve is taken by another entity");
+        continue;
+      }
+      int best = 0;
+      for (int d = 1; d < 6; ++d)
+        if (dir_vector(d).dot(p1 - p0) > dir_vector(best).dot(p1 - p0)) best = d;
+      e.start_node = e.end_node = e.target = n0;
+      e.start_dir = best;
+      e.source = step(grid, n0, best);
+      if (e.source == kNoGrid || blocked.count(e.source)) {
+        fail(c, "collision", "no free grid edge leaves the start node of this closed curve");
+        continue;
+      }
+      blocked.insert(n0);
+      blocked.insert(e.source);
+      continue;
+    }
+    const GridIndex ns = vnode[static_cast<std::size_t>(cv.start)], ne = vnode[static_cast<std::size_t>(cv.end)];
+    if (ns == kNoGrid || ne == kNoGrid) {
+      fail(c, "vertex not embedded", fmt::format("its {} vertex has no grid node", ns == kNoGrid ? "start" : "end"));
+      continue;
+    }
+    std::vector<int> ds = owned_dirs(grid, embedding, ns, c);
+    std::vector<int> de = owned_dirs(grid, embedding, ne, c);
+    int sd = -1, ed = -1;  // directions from the vertex nodes along the owned edges
+    if (cv.start == cv.end) {
+      // Both ends at one vertex: the edge that best follows the curve's first segment starts it.
+      if (ds.size() != 2) {
+        fail(c, "vertex not embedded", "its vertex did not pair two grid edges with this closed curve");
+        continue;
+      }
+      const Vec3 t0 = grid.transform().vector_to_grid(brep.points[static_cast<std::size_t>(cv.points[1])] -
+                                                      brep.points[static_cast<std::size_t>(cv.points[0])]);
+      const bool first = dir_vector(ds[0]).dot(t0) >= dir_vector(ds[1]).dot(t0);
+      sd = first ? ds[0] : ds[1];
+      ed = first ? ds[1] : ds[0];
+    } else {
+      if (ds.size() != 1 || de.size() != 1) {
+        fail(c, "vertex not embedded", "a vertex of this curve did not pair exactly one grid edge with it");
+        continue;
+      }
+      sd = ds[0];
+      ed = de[0];
+    }
+    e.start_node = ns;
+    e.end_node = ne;
+    e.start_dir = sd;
+    e.source = step(grid, ns, sd);
+    e.target = step(grid, ne, ed);
+    e.end_dir = ed ^ 1;  // direction target -> end node
+  }
+  // Reserve every curve's first and last far nodes; two curves wanting the same one collide.
+  std::unordered_map<GridIndex, CurveId> reserved;
+  for (CurveId c = 0; c < brep.num_curves(); ++c) {
+    if (!usable[static_cast<std::size_t>(c)]) continue;
+    const Endpoints& e = ends[static_cast<std::size_t>(c)];
+    for (GridIndex n : {e.source, e.target}) {
+      if (n == e.start_node || n == e.end_node) continue;  // a one-edge curve ends on a vertex node
+      auto [it, fresh] = reserved.try_emplace(n, c);
+      if (!fresh && it->second != c) {
+        fail(c, "collision", fmt::format("its first or last grid edge meets curve {} at the same node", it->second));
+        break;
+      }
+    }
+  }
+  for (const auto& [n, c] : reserved)
+    if (usable[static_cast<std::size_t>(c)]) blocked.insert(n);
+
+  // Step 2: shortest paths, shortest curves first (they have the fewest alternatives); blocked curves
+  // are retried after the others in a wider tube (the paper's "changing the order").
+  std::vector<CurveId> order(static_cast<std::size_t>(brep.num_curves()));
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<double> lengths(order.size());
+  for (CurveId c = 0; c < brep.num_curves(); ++c) lengths[static_cast<std::size_t>(c)] = curve_length(brep, c);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](CurveId a, CurveId b) { return lengths[static_cast<std::size_t>(a)] < lengths[static_cast<std::size_t>(b)]; });
+  std::vector<CurveId> pending;
+  for (CurveId c : order)
+    if (usable[static_cast<std::size_t>(c)]) pending.push_back(c);
+  std::size_t done = 0;
+  for (int round = 0; round <= options.widenings && !pending.empty(); ++round) {
+    const double tube = (options.tube_cells + round) * h;
+    std::vector<CurveId> still;
+    for (CurveId c : pending) {
+      report_progress(options.progress, "curves", static_cast<double>(done) / static_cast<double>(std::max<std::size_t>(1, order.size())));
+      const Curve& cv = brep.curves[static_cast<std::size_t>(c)];
+      const Endpoints& e = ends[static_cast<std::size_t>(c)];
+      const bool closed_no_vertex = cv.start == kNone;
+      CurvePath path;
+      if (!closed_no_vertex && e.source == e.end_node) {
+        path.nodes = {e.start_node, e.end_node};  // one grid edge
+      } else {
+        CurveField field(query, grid, c);
+        std::unordered_set<GridIndex> mine = blocked;
+        mine.erase(e.source);
+        mine.erase(e.target);
+        const std::vector<GridIndex> mid = search(grid, field, e, mine, tube, closed_no_vertex, options);
+        if (mid.empty()) {
+          still.push_back(c);
+          continue;
+        }
+        path.nodes.push_back(e.start_node);
+        path.nodes.insert(path.nodes.end(), mid.begin(), mid.end());
+        if (!closed_no_vertex) path.nodes.push_back(e.end_node);
+      }
+      // Claim the chain's edges and block its nodes for every later curve.
+      for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
+        const int d = dir_between(grid, path.nodes[i], path.nodes[i + 1]);
+        const GridIndex edge = edge_towards(grid, path.nodes[i], d);
+        path.edges.push_back(edge);
+        embedding.claim_edge(edge, c);
+      }
+      for (GridIndex n : path.nodes) blocked.insert(n);
+      out.paths[static_cast<std::size_t>(c)] = std::move(path);
+      ++done;
+    }
+    pending = std::move(still);
+  }
+  for (CurveId c : pending) {
+    fail(c, "blocked path",
+         fmt::format("no collision-free chain of grid edges follows it within {:.3g} cells (other entities take the "
+                     "nodes near it: a feature thinner than a cell)",
+                     options.tube_cells + options.widenings));
+  }
+  std::sort(report.failures.begin(), report.failures.end(),
+            [](const EntityDiagnostic& a, const EntityDiagnostic& b) { return a.entity.id < b.entity.id; });
+  report_progress(options.progress, "curves", 1.0);
+  return report;
+}
+
+}  // namespace hexembed

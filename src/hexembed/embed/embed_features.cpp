@@ -1,0 +1,54 @@
+#include "hexembed/embed/embed_features.hpp"
+
+#include "hexembed/embed/inout.hpp"
+#include "hexembed/embed/node_graph.hpp"
+
+namespace hexembed {
+
+namespace {
+
+void append(EmbedReport& to, EmbedReport&& from) {
+  for (auto& f : from.failures) to.failures.push_back(std::move(f));
+  for (auto& n : from.notes) to.notes.push_back(std::move(n));
+}
+
+template <class T>
+T with_progress(T o, const ProgressFn& p) {
+  if (!o.progress) o.progress = p;
+  return o;
+}
+
+}  // namespace
+
+EmbedReport embed_features(const BRepQuery& query, Embedding& embedding, const FeatureOptions& options) {
+  const BRep& brep = query.brep();
+  const Grid& grid = embedding.grid();
+  EmbedReport report;
+
+  // Step 1: the side of the model each cell centre lies on (used only where no stage decides).
+  std::vector<VolumeId> classification;
+  classify_cells(query, grid, classification, options.progress);
+
+  // Step 2: vertices (4.1). The octants at a vertex node that are not the volume's are outside.
+  VertexEmbedding vertices;
+  append(report, embed_vertices(brep, query, embedding, with_progress(options.vertices, options.progress), &vertices));
+  for (const VertexChoice& vc : vertices.vertices) {
+    if (vc.status != VertexStatus::Embedded) continue;
+    for (int o = 0; o < 8; ++o) {
+      const GridIndex c = nodegraph::octant_grid_cell(grid, vc.coord, o);
+      if (c != kNoGrid && embedding.cell_owner(c) == kNone) embedding.set_cell_owner(c, kExcluded);
+    }
+  }
+
+  // Step 3: curves (4.2): edge chains, then the cells and faces at each of their edges.
+  CurveEmbedding curves;
+  append(report, embed_curve_paths(query, embedding, curves, with_progress(options.curves, options.progress)));
+  append(report, embed_curve_cells(query, curves, embedding, with_progress(options.curve_cells, options.progress)));
+
+  // Step 4: surfaces and volumes (4.3, 4.4).
+  append(report, embed_surfaces_and_volumes(query, classification, embedding,
+                                            with_progress(options.surfaces, options.progress)));
+  return report;
+}
+
+}  // namespace hexembed

@@ -1,0 +1,399 @@
+#include "hexembed/embed/surfaces.hpp"
+
+#include "hexembed/embed/edge_star.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <deque>
+#include <map>
+#include <set>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace hexembed {
+
+namespace {
+
+/// The cell of octant o (bit a = positive side along axis a) at node coordinate n, or kNoGrid.
+GridIndex octant_cell(const Grid& grid, const Int3& n, int o) {
+  Int3 c = n;
+  for (int a = 0; a < 3; ++a)
+    if (!((o >> a) & 1)) c[a] -= 1;
+  return grid.cell_in_range(c) ? grid.cell_id(c) : kNoGrid;
+}
+
+/// Face-connected components within a 2x2x2 block restricted to `mask`: their number.
+int block_components(std::uint8_t mask) {
+  int count = 0;
+  std::uint8_t seen = 0;
+  for (int s = 0; s < 8; ++s) {
+    if (!((mask >> s) & 1) || ((seen >> s) & 1)) continue;
+    ++count;
+    int stack[8], top = 0;
+    stack[top++] = s;
+    seen |= static_cast<std::uint8_t>(1u << s);
+    while (top) {
+      const int o = stack[--top];
+      for (int a = 0; a < 3; ++a) {
+        const int p = o ^ (1 << a);
+        if (((mask >> p) & 1) && !((seen >> p) & 1)) {
+          seen |= static_cast<std::uint8_t>(1u << p);
+          stack[top++] = p;
+        }
+      }
+    }
+  }
+  return count;
+}
+
+/// The labels of the grid cells during this stage: a volume id, or negative for outside.
+class Labels {
+ public:
+  Labels(Embedding& e) : emb_(e), grid_(e.grid()) {}
+  VolumeId at(GridIndex c) const { return c == kNoGrid ? kExcluded : emb_.cell_owner(c); }
+  void set(GridIndex c, VolumeId v) { emb_.set_cell_owner(c, v); }
+  /// Mask of the octants at node coordinate n that belong to v.
+  std::uint8_t mask(const Int3& n, VolumeId v) const {
+    std::uint8_t m = 0;
+    for (int o = 0; o < 8; ++o)
+      if (at(octant_cell(grid_, n, o)) == v) m |= static_cast<std::uint8_t>(1u << o);
+    return m;
+  }
+
+ private:
+  Embedding& emb_;
+  const Grid& grid_;
+};
+
+}  // namespace
+
+bool manifold_octants(std::uint8_t mask) {
+  if (mask == 0 || mask == 0xFF) return true;
+  return block_components(mask) == 1 && block_components(static_cast<std::uint8_t>(~mask)) == 1;
+}
+
+EmbedReport embed_surfaces_and_volumes(const BRepQuery& query, const std::vector<VolumeId>& classification,
+                                       Embedding& embedding, const SurfaceOptions& options) {
+  const BRep& brep = query.brep();
+  const Grid& grid = embedding.grid();
+  const GridTransform& tf = grid.transform();
+  const GridIndex ncell = grid.num_cells();
+  EmbedReport report;
+  Labels labels(embedding);
+  auto diag = [&](EntityRef ent, const std::string& kind, const Vec3& where_grid, const std::string& reason) {
+    EntityDiagnostic d;
+    d.entity = ent;
+    d.kind = kind;
+    d.where = tf.to_model(where_grid);
+    d.reason = reason;
+    d.suggested_cell_size = 0.5 * grid.spacing();
+    report.failures.push_back(d);
+  };
+
+  // Step 1: the decided cells stay; every other cell takes the side its centre lies on.
+  std::vector<std::uint8_t> forced(static_cast<std::size_t>(ncell), 0);
+  for (GridIndex c = 0; c < ncell; ++c) {
+    if (embedding.cell_owner(c) != kNone) {
+      forced[static_cast<std::size_t>(c)] = 1;
+    } else {
+      const VolumeId v = classification[static_cast<std::size_t>(c)];
+      labels.set(c, v >= 0 ? v : kExcluded);
+    }
+  }
+  report_progress(options.progress, "surfaces", 0.1);
+
+  // Step 2: manifold repair over the nodes of boundary cells (a worklist; a flipped cell re-queues
+  // the blocks of its 8 corners). The flip chosen is the undecided cell nearest to the surface whose
+  // flip makes the block manifold (the most ambiguous cell, whose faces have the best mu).
+  std::unordered_map<GridIndex, double> cell_distance;
+  auto distance_of = [&](GridIndex c) {
+    auto it = cell_distance.find(c);
+    if (it != cell_distance.end()) return it->second;
+    const double d = query.closest_on_any_surface(tf.to_model(grid.cell_center(c))).distance;
+    cell_distance.emplace(c, d);
+    return d;
+  };
+  std::set<GridIndex> work;  // ordered: deterministic
+  for (GridIndex c = 0; c < ncell; ++c) {
+    const VolumeId v = labels.at(c);
+    if (v < 0) continue;
+    bool boundary = false;
+    for (GridIndex f : grid.cell_faces(c)) {
+      for (GridIndex other : grid.face_cells(f)) boundary |= (other != c && labels.at(other) != v);
+    }
+    if (!boundary) continue;
+    for (GridIndex n : grid.cell_nodes(c)) work.insert(n);
+  }
+  std::unordered_map<GridIndex, int> flips;
+  int rounds = 0;
+  std::vector<GridIndex> unresolved;
+  while (!work.empty() && rounds < options.max_repair_rounds) {
+    ++rounds;
+    std::set<GridIndex> next;
+    for (GridIndex n : work) {
+      const Int3 nc = grid.node_coord(n);
+      // Volumes present in this block.
+      std::set<VolumeId> vols;
+      for (int o = 0; o < 8; ++o) {
+        const VolumeId v = labels.at(octant_cell(grid, nc, o));
+        if (v >= 0) vols.insert(v);
+      }
+      for (VolumeId v : vols) {
+        const std::uint8_t m = labels.mask(nc, v);
+        if (manifold_octants(m)) continue;
+        // Candidate flips: undecided cells of the block, toggled in or out of v.
+        GridIndex best = kNoGrid;
+        bool best_fixes = false;
+        double best_d = 0;
+        for (int o = 0; o < 8; ++o) {
+          const GridIndex c = octant_cell(grid, nc, o);
+          if (c == kNoGrid || forced[static_cast<std::size_t>(c)] || flips[c] >= 2) continue;
+          const bool fixes = manifold_octants(static_cast<std::uint8_t>(m ^ (1u << o)));
+          const double d = distance_of(c);
+          if (best == kNoGrid || (fixes && !best_fixes) || (fixes == best_fixes && d < best_d)) {
+            best = c, best_fixes = fixes, best_d = d;
+          }
+        }
+        if (best == kNoGrid) {
+          unresolved.push_back(n);
+          continue;
+        }
+        ++flips[best];
+        if (labels.at(best) == v) {
+          // Leaving v: take the label most of its face neighbours have (outside for one volume).
+          std::map<VolumeId, int> votes;
+          for (GridIndex f : grid.cell_faces(best))
+            for (GridIndex other : grid.face_cells(f))
+              if (other != best && labels.at(other) != v) ++votes[std::max(labels.at(other), kExcluded)];
+          VolumeId to = kExcluded;
+          int top = 0;
+          for (const auto& [w, k] : votes)
+            if (k > top) top = k, to = w;
+          labels.set(best, to);
+        } else {
+          labels.set(best, v);
+        }
+        for (GridIndex corner : grid.cell_nodes(best)) next.insert(corner);
+      }
+    }
+    work = std::move(next);
+    report_progress(options.progress, "surfaces", 0.1 + 0.3 * rounds / options.max_repair_rounds);
+  }
+  for (GridIndex n : work) unresolved.push_back(n);
+  std::sort(unresolved.begin(), unresolved.end());
+  unresolved.erase(std::unique(unresolved.begin(), unresolved.end()), unresolved.end());
+  if (!unresolved.empty()) {
+    diag({Dim::Volume, 0}, "non-manifold", grid.node_position(unresolved.front()),
+         fmt::format("{} grid nodes keep a non-manifold arrangement of cells that the vertex and curve stages fixed "
+                     "(features closer than a cell)",
+                     unresolved.size()));
+  }
+
+  // Step 3: volumes (4.4): flood fill from the decided interior cells; other pieces are discarded.
+  std::vector<Index> component(static_cast<std::size_t>(ncell), kNone);
+  std::vector<GridIndex> stack;
+  Index ncomp = 0;
+  std::vector<std::pair<VolumeId, GridIndex>> comp_info;  // volume, size
+  std::vector<bool> comp_forced;
+  for (GridIndex s = 0; s < ncell; ++s) {
+    const VolumeId v = labels.at(s);
+    if (v < 0 || component[static_cast<std::size_t>(s)] != kNone) continue;
+    const Index id = ncomp++;
+    GridIndex size = 0;
+    bool has_forced = false;
+    stack.push_back(s);
+    component[static_cast<std::size_t>(s)] = id;
+    while (!stack.empty()) {
+      const GridIndex c = stack.back();
+      stack.pop_back();
+      ++size;
+      has_forced |= forced[static_cast<std::size_t>(c)] != 0;
+      for (GridIndex f : grid.cell_faces(c)) {
+        for (GridIndex o : grid.face_cells(f)) {
+          if (o == kNoGrid || o == c || component[static_cast<std::size_t>(o)] != kNone || labels.at(o) != v) continue;
+          component[static_cast<std::size_t>(o)] = id;
+          stack.push_back(o);
+        }
+      }
+    }
+    comp_info.emplace_back(v, size);
+    comp_forced.push_back(has_forced);
+  }
+  std::vector<bool> keep(static_cast<std::size_t>(ncomp), false);
+  for (VolumeId v = 0; v < brep.num_volumes(); ++v) {
+    Index largest = kNone, forced_count = 0;
+    for (Index i = 0; i < ncomp; ++i) {
+      if (comp_info[static_cast<std::size_t>(i)].first != v) continue;
+      if (comp_forced[static_cast<std::size_t>(i)]) {
+        keep[static_cast<std::size_t>(i)] = true;
+        ++forced_count;
+      }
+      if (largest == kNone || comp_info[static_cast<std::size_t>(i)].second > comp_info[static_cast<std::size_t>(largest)].second)
+        largest = i;
+    }
+    if (forced_count == 0 && largest != kNone) keep[static_cast<std::size_t>(largest)] = true;
+    if (largest == kNone) {
+      diag({Dim::Volume, v}, "empty volume", grid.origin(),
+           "no cell of the grid lies in this volume (a part thinner than a cell)");
+    } else if (forced_count > 1) {
+      diag({Dim::Volume, v}, "volume split", grid.origin(),
+           fmt::format("its cells fall into {} pieces (a section thinner than a cell)", forced_count));
+    }
+  }
+  for (GridIndex c = 0; c < ncell; ++c) {
+    const Index id = component[static_cast<std::size_t>(c)];
+    if (id != kNone && !keep[static_cast<std::size_t>(id)]) labels.set(c, kExcluded);
+  }
+  report_progress(options.progress, "surfaces", 0.5);
+
+  // Step 4: surfaces (4.3): advancing fronts over the boundary faces from the captured ones.
+  // A boundary face of v separates a cell of v from one that is not; its "inner" cell is v's.
+  auto inner_cell = [&](GridIndex f, VolumeId* vol) -> GridIndex {
+    const auto cells = grid.face_cells(f);
+    const VolumeId a = labels.at(cells[0]), b = labels.at(cells[1]);
+    if (a == b) return kNoGrid;
+    // For an interface, the lower volume id's cell is the inner one (its side is the front's).
+    if (a >= 0 && (b < 0 || a < b)) {
+      *vol = a;
+      return cells[0];
+    }
+    if (b >= 0) {
+      *vol = b;
+      return cells[1];
+    }
+    return kNoGrid;
+  };
+  // The next face of the front at edge e after face f (paper Fig. 11): rotating about e from the
+  // outer cell M3 through the inner cell M0, the first face that leaves v: down (M0|M1), forward
+  // (M1|M2) or up (M2|M3): 0, 1 or 2 more cells of v at e.
+  auto next_face = [&](GridIndex e, GridIndex f, VolumeId v) -> GridIndex {
+    const int k = face_index_at_edge(grid, e, f);
+    if (k < 0) return kNoGrid;
+    const auto cells = grid.edge_cells(e);
+    const auto faces = edge_faces(grid, e);
+    auto cell = [&](int q) { return cells[static_cast<std::size_t>(((q % 4) + 4) % 4)]; };
+    auto face = [&](int q) { return faces[static_cast<std::size_t>(((q % 4) + 4) % 4)]; };
+    // face k lies between quadrants k-1 and k
+    const int dirn = labels.at(cell(k)) == v ? +1 : -1;  // M0 = quadrant k (ccw) or k-1 (cw)
+    const int m0 = dirn > 0 ? k : k - 1;
+    for (int step = 1; step <= 3; ++step) {
+      const int mi = m0 + dirn * step;  // M1, M2, M3
+      if (labels.at(cell(mi)) != v) return dirn > 0 ? face(mi) : face(mi + 1);
+    }
+    return kNoGrid;
+  };
+  std::unordered_map<GridIndex, SurfaceId> face_surface;
+  std::deque<GridIndex> front;
+  for (const auto& [f, s] : embedding.sorted_faces()) {
+    VolumeId v = kNone;
+    if (inner_cell(f, &v) == kNoGrid) {
+      diag({Dim::Surface, s}, "lost face", grid.face_center(f),
+           "a face captured at one of its vertices or curves is no longer on the volume's boundary");
+      continue;
+    }
+    face_surface[f] = s;
+    front.push_back(f);
+  }
+  std::map<std::pair<SurfaceId, SurfaceId>, GridIndex> leaks;
+  auto advance = [&](std::deque<GridIndex>& q) {
+    while (!q.empty()) {
+      const GridIndex f = q.front();
+      q.pop_front();
+      const SurfaceId s = face_surface.at(f);
+      VolumeId v = kNone;
+      if (inner_cell(f, &v) == kNoGrid) continue;
+      for (GridIndex e : face_edges(grid, f)) {
+        if (embedding.edge_owner(e) != kNone) continue;  // fronts stop at curves
+        const GridIndex g = next_face(e, f, v);
+        if (g == kNoGrid) continue;
+        auto it = face_surface.find(g);
+        if (it == face_surface.end()) {
+          face_surface.emplace(g, s);
+          q.push_back(g);
+        } else if (it->second != s) {
+          leaks.try_emplace({std::min(s, it->second), std::max(s, it->second)}, g);
+        }
+      }
+    }
+  };
+  advance(front);
+  for (const auto& [pair, f] : leaks) {
+    diag({Dim::Surface, pair.first}, "leak", grid.face_center(f),
+         fmt::format("its faces meet those of surface {} away from any curve between them (a gap or wall "
+                     "thinner than a cell, or a curve that could not be embedded)",
+                     pair.second));
+  }
+  report_progress(options.progress, "surfaces", 0.8);
+
+  // Step 5: boundary not reached by any front: surfaces without curves (sphere, torus, cavity).
+  // Each unreached piece goes to the surface most of its faces are nearest to.
+  std::set<SurfaceId> seeded;
+  for (const auto& [f, s] : face_surface) seeded.insert(s);
+  for (GridIndex c = 0; c < ncell; ++c) {
+    if (labels.at(c) < 0) continue;
+    for (GridIndex f : grid.cell_faces(c)) {
+      VolumeId v = kNone;
+      if (face_surface.count(f) || inner_cell(f, &v) != c) continue;
+      // Collect the piece with a front of its own, then vote.
+      std::map<SurfaceId, int> votes;
+      const SurfaceId probe = -100;  // a temporary label
+      std::deque<GridIndex> q{f};
+      face_surface[f] = probe;
+      std::vector<GridIndex> piece{f};
+      while (!q.empty()) {
+        const GridIndex g = q.front();
+        q.pop_front();
+        VolumeId w = kNone;
+        if (inner_cell(g, &w) == kNoGrid) continue;
+        for (GridIndex e : face_edges(grid, g)) {
+          if (embedding.edge_owner(e) != kNone) continue;
+          const GridIndex n = next_face(e, g, w);
+          if (n == kNoGrid || face_surface.count(n)) continue;
+          face_surface[n] = probe;
+          q.push_back(n);
+          piece.push_back(n);
+        }
+      }
+      for (std::size_t i = 0; i < piece.size(); i += std::max<std::size_t>(1, piece.size() / 64)) {
+        const SurfacePoint sp = query.closest_on_any_surface(tf.to_model(grid.face_center(piece[i])));
+        if (sp.surface != kNone) ++votes[sp.surface];
+      }
+      SurfaceId pick = kNone;
+      int top = 0;
+      for (const auto& [s, k] : votes)
+        if (k > top) top = k, pick = s;
+      if (pick != kNone && seeded.count(pick)) {
+        diag({Dim::Surface, pick}, "stray faces", grid.face_center(f),
+             fmt::format("{} boundary faces near it are not connected to the rest of it", piece.size()));
+      }
+      for (GridIndex g : piece) face_surface[g] = pick;
+      if (pick != kNone) seeded.insert(pick);
+    }
+  }
+  report_progress(options.progress, "surfaces", 0.95);
+
+  // Step 6: claim the faces; report surfaces that got none.
+  std::vector<GridIndex> sorted_faces;
+  sorted_faces.reserve(face_surface.size());
+  for (const auto& [f, s] : face_surface) sorted_faces.push_back(f);
+  std::sort(sorted_faces.begin(), sorted_faces.end());
+  std::vector<std::size_t> per_surface(static_cast<std::size_t>(brep.num_surfaces()), 0);
+  for (GridIndex f : sorted_faces) {
+    const SurfaceId s = face_surface[f];
+    if (s < 0) continue;
+    embedding.claim_face(f, s);
+    ++per_surface[static_cast<std::size_t>(s)];
+  }
+  for (SurfaceId s = 0; s < brep.num_surfaces(); ++s) {
+    if (per_surface[static_cast<std::size_t>(s)] == 0) {
+      const auto& tri = brep.surfaces[static_cast<std::size_t>(s)].triangles;
+      const Vec3 at = tri.empty() ? Vec3::Zero() : brep.points[static_cast<std::size_t>(tri[0][0])];
+      diag({Dim::Surface, s}, "surface lost", tf.to_grid(at), "no grid face could be given to this surface");
+    }
+  }
+  report_progress(options.progress, "surfaces", 1.0);
+  return report;
+}
+
+}  // namespace hexembed
