@@ -2,6 +2,7 @@
 
 #include "hexembed/core/errors.hpp"
 #include "hexembed/embed/edge_star.hpp"
+#include "hexembed/embed/surfaces.hpp"
 
 #include <fmt/format.h>
 
@@ -266,6 +267,72 @@ EmbedReport embed_curve_cells(const BRepQuery& query, const CurveEmbedding& curv
   std::sort(report.failures.begin(), report.failures.end(),
             [](const EntityDiagnostic& a, const EntityDiagnostic& b) { return a.entity.id < b.entity.id; });
   report_progress(options.progress, "curve cells", 1.0);
+  return report;
+}
+
+EmbedReport claim_curve_faces(const BRepQuery& query, const CurveEmbedding& curves, Embedding& embedding,
+                              const CurveCellOptions& options) {
+  const BRep& brep = query.brep();
+  const Grid& grid = embedding.grid();
+  const GridTransform& tf = grid.transform();
+  EmbedReport report;
+  const CurveSides sides(brep);
+  for (CurveId c = 0; c < brep.num_curves(); ++c) {
+    report_progress(options.progress, "curve faces", static_cast<double>(c) / std::max(1, brep.num_curves()));
+    const CurvePath& path = curves.paths[static_cast<std::size_t>(c)];
+    const auto& surfs = brep.curves[static_cast<std::size_t>(c)].surfaces;
+    if (path.empty() || surfs.empty()) continue;
+    const Surface& s0 = brep.surfaces[static_cast<std::size_t>(surfs[0])];
+    const VolumeId v = s0.inner != kNone ? s0.inner : s0.outer;
+    for (GridIndex e : path.edges) {
+      auto fail = [&](const std::string& kind, const std::string& reason) {
+        EntityDiagnostic d;
+        d.entity = {Dim::Curve, c};
+        d.kind = kind;
+        d.where = tf.to_model(grid.edge_midpoint(e));
+        d.reason = reason;
+        d.suggested_cell_size = 0.5 * grid.spacing();
+        report.failures.push_back(d);
+      };
+      int first = 0, count = 0;
+      if (!boundary_run(embedding, e, v, &first, &count)) {
+        fail("off boundary", "one of its grid edges is not on the boundary of the volume's cells");
+        break;
+      }
+      DihedralFrame f;
+      try {
+        f = sides.frame(query, c, v, tf.to_model(grid.edge_midpoint(e)));
+      } catch (const TopologyError& err) {
+        fail("not two-sided", err.what());
+        break;
+      }
+      // Which face is whose: by proximity of the face centres to the two surfaces (the P_M - P_G term
+      // of eq. 1), which also holds where the surfaces meet tangentially (a fillet's edge); where
+      // that does not decide, by the rotation from surface a to surface b through the volume.
+      const std::array<GridIndex, 2> faces = run_faces(grid, e, {first, count});
+      const Vec3 c0 = tf.to_model(grid.face_center(faces[0])), c1 = tf.to_model(grid.face_center(faces[1]));
+      const double keep = query.closest_on_surface(f.a, c0).distance + query.closest_on_surface(f.b, c1).distance;
+      const double swap = query.closest_on_surface(f.b, c0).distance + query.closest_on_surface(f.a, c1).distance;
+      Vec3 ax = Vec3::Zero();
+      ax[Grid::axis_of(e)] = 1;
+      const bool rotation_a_first =
+          tf.vector_to_grid(f.into_a).cross(tf.vector_to_grid(f.bisector)).dot(ax) >= 0;
+      bool a_first = std::abs(keep - swap) > 1e-6 * grid.spacing() ? keep < swap : rotation_a_first;
+      // Faces claimed before (at a vertex, or by a neighbouring curve edge) decide the sides.
+      const SurfaceId oa = embedding.face_owner(faces[0]), ob = embedding.face_owner(faces[1]);
+      if (oa == f.a || ob == f.b) a_first = true;
+      if (oa == f.b || ob == f.a) a_first = (oa == f.a || ob == f.b) ? a_first : false;
+      const SurfaceId sa = a_first ? f.a : f.b, sb = a_first ? f.b : f.a;
+      if ((oa != kNone && oa != sa) || (ob != kNone && ob != sb)) {
+        fail("face collision", fmt::format("a face beside one of its grid edges already belongs to surface {}",
+                                           oa != kNone && oa != sa ? oa : ob));
+        break;
+      }
+      embedding.claim_face(faces[0], sa);
+      embedding.claim_face(faces[1], sb);
+    }
+  }
+  report_progress(options.progress, "curve faces", 1.0);
   return report;
 }
 

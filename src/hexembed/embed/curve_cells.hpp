@@ -75,6 +75,13 @@ struct CurveCellOptions {
 EmbedReport embed_curve_cells(const BRepQuery& query, const CurveEmbedding& curves, Embedding& embedding,
                               const CurveCellOptions& options = {});
 
+/// For cells decided before the curves (labelled cells, see label_cells): at every edge of every
+/// embedded curve, the two boundary faces are claimed for the curve's two surfaces, each the one
+/// on the side of the surface's direction at the curve (DihedralFrame). An edge that is not a
+/// manifold boundary edge, or whose faces are owned by others, is a per-curve diagnostic.
+EmbedReport claim_curve_faces(const BRepQuery& query, const CurveEmbedding& curves, Embedding& embedding,
+                              const CurveCellOptions& options = {});
+
 /// eq. 3: the ideal number of faces (at a vertex) or cells (at a curve) for an angle theta in
 /// radians: 1 up to 3pi/4, 2 up to 5pi/4, 3 above.
 int ideal_count(double theta);

@@ -1,6 +1,9 @@
 #include "hexembed/embed/curve_paths.hpp"
 
 #include "hexembed/brep/finalize.hpp"
+#include "hexembed/embed/surfaces.hpp"
+
+#include <functional>
 
 #include <fmt/format.h>
 
@@ -104,7 +107,7 @@ std::vector<int> owned_dirs(const Grid& grid, const Embedding& emb, GridIndex n,
 /// Returns the node sequence source..target (empty when none).
 std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoints& ends,
                               const std::unordered_set<GridIndex>& blocked, double tube, bool closed_no_vertex,
-                              const CurvePathOptions& o) {
+                              const std::function<bool(GridIndex)>& edge_allowed, const CurvePathOptions& o) {
   const double h = grid.spacing();
   const double len = field.length();
   using Key = std::int64_t;  // node * 8 + incoming direction
@@ -152,6 +155,7 @@ std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoin
       if (closed_no_vertex && is_target) ds = (len - s_here) + pm.arc_length;
       if (ds < -0.75 * h || ds > 3.0 * h) continue;
       const GridIndex e = edge_towards(grid, n, d);
+      if (edge_allowed && !edge_allowed(e)) continue;
       const CurvePoint& pe = field.edge(e);
       const double align = dir_vector(d).dot(field.tangent_in_grid(pe));  // V_M . V_G of eq. 1
       const double dn = pe.distance / h;
@@ -319,7 +323,16 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
         std::unordered_set<GridIndex> mine = blocked;
         mine.erase(e.source);
         mine.erase(e.target);
-        const std::vector<GridIndex> mid = search(grid, field, e, mine, tube, closed_no_vertex, options);
+        std::function<bool(GridIndex)> allowed;
+        if (options.on_boundary && !cv.surfaces.empty()) {
+          const Surface& s0 = brep.surfaces[static_cast<std::size_t>(cv.surfaces[0])];
+          const VolumeId v = s0.inner != kNone ? s0.inner : s0.outer;
+          allowed = [&embedding, v](GridIndex edge) {
+            int first = 0, count = 0;
+            return boundary_run(embedding, edge, v, &first, &count);
+          };
+        }
+        const std::vector<GridIndex> mid = search(grid, field, e, mine, tube, closed_no_vertex, allowed, options);
         if (mid.empty()) {
           still.push_back(c);
           continue;

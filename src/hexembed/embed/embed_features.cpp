@@ -40,14 +40,18 @@ EmbedReport embed_features(const BRepQuery& query, Embedding& embedding, const F
     }
   }
 
-  // Step 3: curves (4.2): edge chains, then the cells and faces at each of their edges.
+  // Step 3: cells: the vertex octants stay, the rest by classification, repaired to a manifold
+  // boundary; each volume's main component (4.4's flood fill).
+  append(report, label_cells(query, classification, embedding, with_progress(options.surfaces, options.progress)));
+
+  // Step 4: curves (4.2): edge chains along that boundary between the vertices' half-edges; the
+  // faces beside each chain edge go to the curve's two surfaces.
   CurveEmbedding curves;
   append(report, embed_curve_paths(query, embedding, curves, with_progress(options.curves, options.progress)));
-  append(report, embed_curve_cells(query, curves, embedding, with_progress(options.curve_cells, options.progress)));
+  append(report, claim_curve_faces(query, curves, embedding, with_progress(options.curve_cells, options.progress)));
 
-  // Step 4: surfaces and volumes (4.3, 4.4).
-  append(report, embed_surfaces_and_volumes(query, classification, embedding,
-                                            with_progress(options.surfaces, options.progress)));
+  // Step 5: surfaces (4.3): advancing fronts from the captured faces.
+  append(report, embed_surfaces(query, embedding, with_progress(options.surfaces, options.progress)));
   return report;
 }
 

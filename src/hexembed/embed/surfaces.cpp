@@ -73,8 +73,28 @@ bool manifold_octants(std::uint8_t mask) {
   return block_components(mask) == 1 && block_components(static_cast<std::uint8_t>(~mask)) == 1;
 }
 
-EmbedReport embed_surfaces_and_volumes(const BRepQuery& query, const std::vector<VolumeId>& classification,
-                                       Embedding& embedding, const SurfaceOptions& options) {
+bool boundary_run(const Embedding& embedding, GridIndex edge, VolumeId v, int* first, int* count) {
+  const auto cells = embedding.grid().edge_cells(edge);
+  int n = 0, start = -1, starts = 0;
+  for (int q = 0; q < 4; ++q) {
+    const GridIndex c = cells[static_cast<std::size_t>(q)];
+    const GridIndex p = cells[static_cast<std::size_t>((q + 3) % 4)];
+    const bool in = c != kNoGrid && embedding.cell_owner(c) == v;
+    const bool prev_in = p != kNoGrid && embedding.cell_owner(p) == v;
+    n += in;
+    if (in && !prev_in) start = q, ++starts;
+  }
+  if (n == 0 || n == 4 || starts != 1) {
+    *count = 0;
+    return false;
+  }
+  *first = start;
+  *count = n;
+  return true;
+}
+
+EmbedReport label_cells(const BRepQuery& query, const std::vector<VolumeId>& classification, Embedding& embedding,
+                        const SurfaceOptions& options) {
   const BRep& brep = query.brep();
   const Grid& grid = embedding.grid();
   const GridTransform& tf = grid.transform();
@@ -101,7 +121,7 @@ EmbedReport embed_surfaces_and_volumes(const BRepQuery& query, const std::vector
       labels.set(c, v >= 0 ? v : kExcluded);
     }
   }
-  report_progress(options.progress, "surfaces", 0.1);
+  report_progress(options.progress, "cells", 0.1);
 
   // Step 2: manifold repair over the nodes of boundary cells (a worklist; a flipped cell re-queues
   // the blocks of its 8 corners). The flip chosen is the undecided cell nearest to the surface whose
@@ -178,7 +198,7 @@ EmbedReport embed_surfaces_and_volumes(const BRepQuery& query, const std::vector
       }
     }
     work = std::move(next);
-    report_progress(options.progress, "surfaces", 0.1 + 0.3 * rounds / options.max_repair_rounds);
+    report_progress(options.progress, "cells", 0.1 + 0.6 * rounds / options.max_repair_rounds);
   }
   for (GridIndex n : work) unresolved.push_back(n);
   std::sort(unresolved.begin(), unresolved.end());
@@ -245,7 +265,26 @@ EmbedReport embed_surfaces_and_volumes(const BRepQuery& query, const std::vector
     const Index id = component[static_cast<std::size_t>(c)];
     if (id != kNone && !keep[static_cast<std::size_t>(id)]) labels.set(c, kExcluded);
   }
-  report_progress(options.progress, "surfaces", 0.5);
+  report_progress(options.progress, "cells", 1.0);
+  return report;
+}
+
+EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const SurfaceOptions& options) {
+  const BRep& brep = query.brep();
+  const Grid& grid = embedding.grid();
+  const GridTransform& tf = grid.transform();
+  const GridIndex ncell = grid.num_cells();
+  EmbedReport report;
+  Labels labels(embedding);
+  auto diag = [&](EntityRef ent, const std::string& kind, const Vec3& where_grid, const std::string& reason) {
+    EntityDiagnostic d;
+    d.entity = ent;
+    d.kind = kind;
+    d.where = tf.to_model(where_grid);
+    d.reason = reason;
+    d.suggested_cell_size = 0.5 * grid.spacing();
+    report.failures.push_back(d);
+  };
 
   // Step 4: surfaces (4.3): advancing fronts over the boundary faces from the captured ones.
   // A boundary face of v separates a cell of v from one that is not; its "inner" cell is v's.
@@ -393,6 +432,15 @@ EmbedReport embed_surfaces_and_volumes(const BRepQuery& query, const std::vector
     }
   }
   report_progress(options.progress, "surfaces", 1.0);
+  return report;
+}
+
+EmbedReport embed_surfaces_and_volumes(const BRepQuery& query, const std::vector<VolumeId>& classification,
+                                       Embedding& embedding, const SurfaceOptions& options) {
+  EmbedReport report = label_cells(query, classification, embedding, options);
+  EmbedReport more = embed_surfaces(query, embedding, options);
+  for (auto& f : more.failures) report.failures.push_back(std::move(f));
+  for (auto& n : more.notes) report.notes.push_back(std::move(n));
   return report;
 }
 

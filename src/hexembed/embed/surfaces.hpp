@@ -43,6 +43,20 @@ struct SurfaceOptions {
 /// is empty (octant bit a = positive side along axis a). 8-bit mask, bit o = octant o set.
 bool manifold_octants(std::uint8_t mask);
 
+/// Steps 1 and 2 of the stage on their own: fills the undecided cells from `classification`,
+/// repairs the manifoldness (cells decided before the call never change) and keeps each volume's
+/// main component. Afterwards every cell is a volume's or kExcluded.
+EmbedReport label_cells(const BRepQuery& query, const std::vector<VolumeId>& classification, Embedding& embedding,
+                        const SurfaceOptions& options = {});
+
+/// Step 3 on its own: the advancing fronts from the faces already claimed (at vertices and curves),
+/// over the boundary of the labelled cells; claims every boundary face for a surface.
+EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const SurfaceOptions& options = {});
+
+/// The boundary faces of volume v around grid edge e as a run: the v cells around e (Grid::edge_cells
+/// order) when they are 1 to 3 contiguous ones; count 0 when e is not a manifold boundary edge of v.
+bool boundary_run(const Embedding& embedding, GridIndex edge, VolumeId v, int* first, int* count);
+
 /// Fills the undecided cells from `classification` (a volume id or kNone per cell, e.g. from
 /// classify_cells), repairs the manifoldness, keeps each volume's main component and assigns every
 /// boundary face to a surface by advancing fronts. Entities that cannot be completed (a leak, a
