@@ -11,7 +11,9 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <map>
 #include <queue>
+#include <set>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -303,55 +305,99 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
   for (CurveId c = 0; c < brep.num_curves(); ++c) lengths[static_cast<std::size_t>(c)] = curve_length(brep, c);
   std::stable_sort(order.begin(), order.end(),
                    [&](CurveId a, CurveId b) { return lengths[static_cast<std::size_t>(a)] < lengths[static_cast<std::size_t>(b)]; });
+  std::unordered_map<GridIndex, CurveId> node_curve;  // nodes this stage blocked -> their curve
+  std::size_t done = 0;
+  // Routes curve c in a tube of `tube` (model units); on success claims its edges and blocks its nodes.
+  auto route = [&](CurveId c, double tube) -> bool {
+    report_progress(options.progress, "curves",
+                    static_cast<double>(done) / static_cast<double>(std::max<std::size_t>(1, order.size())));
+    const Curve& cv = brep.curves[static_cast<std::size_t>(c)];
+    const Endpoints& e = ends[static_cast<std::size_t>(c)];
+    const bool closed_no_vertex = cv.start == kNone;
+    CurvePath path;
+    if (!closed_no_vertex && e.source == e.end_node) {
+      path.nodes = {e.start_node, e.end_node};  // one grid edge
+    } else {
+      CurveField field(query, grid, c);
+      std::unordered_set<GridIndex> mine = blocked;
+      mine.erase(e.source);
+      mine.erase(e.target);
+      std::function<bool(GridIndex)> allowed;
+      if (options.on_boundary && !cv.surfaces.empty()) {
+        const Surface& s0 = brep.surfaces[static_cast<std::size_t>(cv.surfaces[0])];
+        const VolumeId v = s0.inner != kNone ? s0.inner : s0.outer;
+        allowed = [&embedding, v](GridIndex edge) {
+          int first = 0, count = 0;
+          return boundary_run(embedding, edge, v, &first, &count);
+        };
+      }
+      const std::vector<GridIndex> mid = search(grid, field, e, mine, tube, closed_no_vertex, allowed, options);
+      if (mid.empty()) return false;
+      path.nodes.push_back(e.start_node);
+      path.nodes.insert(path.nodes.end(), mid.begin(), mid.end());
+      if (!closed_no_vertex) path.nodes.push_back(e.end_node);
+    }
+    for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
+      const int d = dir_between(grid, path.nodes[i], path.nodes[i + 1]);
+      const GridIndex edge = edge_towards(grid, path.nodes[i], d);
+      path.edges.push_back(edge);
+      embedding.claim_edge(edge, c);
+    }
+    for (GridIndex n : path.nodes) {
+      if (blocked.insert(n).second) node_curve.emplace(n, c);
+    }
+    out.paths[static_cast<std::size_t>(c)] = std::move(path);
+    ++done;
+    return true;
+  };
+  // Rips curve c's chain up again (its vertex half-edges and reserved end nodes stay).
+  auto unroute = [&](CurveId c) {
+    CurvePath& path = out.paths[static_cast<std::size_t>(c)];
+    const Endpoints& e = ends[static_cast<std::size_t>(c)];
+    const bool has_vertices = brep.curves[static_cast<std::size_t>(c)].start != kNone;
+    for (std::size_t i = 0; i < path.edges.size(); ++i) {
+      const bool vertex_edge = has_vertices && (i == 0 || i + 1 == path.edges.size());
+      if (!vertex_edge) embedding.release_edge(path.edges[i]);
+    }
+    for (GridIndex n : path.nodes) {
+      auto it = node_curve.find(n);
+      if (it == node_curve.end() || it->second != c || n == e.source || n == e.target || n == e.start_node) continue;
+      node_curve.erase(it);
+      blocked.erase(n);
+    }
+    path = {};
+    --done;
+  };
+
+  // Step 3: a first pass in order; then each blocked curve is routed again in a wider tube after
+  // ripping up the curves whose chains run through its tube (routed again after it).
   std::vector<CurveId> pending;
   for (CurveId c : order)
-    if (usable[static_cast<std::size_t>(c)]) pending.push_back(c);
-  std::size_t done = 0;
+    if (usable[static_cast<std::size_t>(c)] && !route(c, options.tube_cells * h)) pending.push_back(c);
+  std::map<CurveId, int> ripups;
   for (int round = 0; round <= options.widenings && !pending.empty(); ++round) {
     const double tube = (options.tube_cells + round) * h;
     std::vector<CurveId> still;
     for (CurveId c : pending) {
-      report_progress(options.progress, "curves", static_cast<double>(done) / static_cast<double>(std::max<std::size_t>(1, order.size())));
-      const Curve& cv = brep.curves[static_cast<std::size_t>(c)];
-      const Endpoints& e = ends[static_cast<std::size_t>(c)];
-      const bool closed_no_vertex = cv.start == kNone;
-      CurvePath path;
-      if (!closed_no_vertex && e.source == e.end_node) {
-        path.nodes = {e.start_node, e.end_node};  // one grid edge
-      } else {
-        CurveField field(query, grid, c);
-        std::unordered_set<GridIndex> mine = blocked;
-        mine.erase(e.source);
-        mine.erase(e.target);
-        std::function<bool(GridIndex)> allowed;
-        if (options.on_boundary && !cv.surfaces.empty()) {
-          const Surface& s0 = brep.surfaces[static_cast<std::size_t>(cv.surfaces[0])];
-          const VolumeId v = s0.inner != kNone ? s0.inner : s0.outer;
-          allowed = [&embedding, v](GridIndex edge) {
-            int first = 0, count = 0;
-            return boundary_run(embedding, edge, v, &first, &count);
-          };
-        }
-        const std::vector<GridIndex> mid = search(grid, field, e, mine, tube, closed_no_vertex, allowed, options);
-        if (mid.empty()) {
-          still.push_back(c);
-          continue;
-        }
-        path.nodes.push_back(e.start_node);
-        path.nodes.insert(path.nodes.end(), mid.begin(), mid.end());
-        if (!closed_no_vertex) path.nodes.push_back(e.end_node);
+      if (!out.paths[static_cast<std::size_t>(c)].empty()) continue;
+      if (route(c, tube)) continue;
+      // Who is in the way: routed curves with a node within the tube of c.
+      CurveField field(query, grid, c);
+      std::set<CurveId> blockers;
+      for (const auto& [n, d] : node_curve) {
+        if (d != c && !blockers.count(d) && ripups[d] < 3 && field.node(n).distance <= tube) blockers.insert(d);
       }
-      // Claim the chain's edges and block its nodes for every later curve.
-      for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
-        const int d = dir_between(grid, path.nodes[i], path.nodes[i + 1]);
-        const GridIndex edge = edge_towards(grid, path.nodes[i], d);
-        path.edges.push_back(edge);
-        embedding.claim_edge(edge, c);
+      for (CurveId d : blockers) {
+        ++ripups[d];
+        unroute(d);
       }
-      for (GridIndex n : path.nodes) blocked.insert(n);
-      out.paths[static_cast<std::size_t>(c)] = std::move(path);
-      ++done;
+      const bool ok = route(c, tube);
+      for (CurveId d : blockers)
+        if (!route(d, tube)) still.push_back(d);
+      if (!ok) still.push_back(c);
     }
+    std::sort(still.begin(), still.end());
+    still.erase(std::unique(still.begin(), still.end()), still.end());
     pending = std::move(still);
   }
   for (CurveId c : pending) {

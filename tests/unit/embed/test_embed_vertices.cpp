@@ -1,0 +1,394 @@
+#include "hexembed/embed/embed_vertices.hpp"
+
+#include "hexembed/brep/primitives.hpp"
+#include "hexembed/brep/query.hpp"
+#include "hexembed/cad/generate.hpp"
+#include "hexembed/core/errors.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace hexembed {
+namespace {
+
+/// A grid of spacing h whose node (0,0,0) sits at `origin`, covering [lo, hi] with 2 cells to spare.
+Grid grid_over(const Vec3& origin, double h, const Vec3& hi) {
+  std::array<std::int64_t, 3> n{};
+  for (int a = 0; a < 3; ++a) n[a] = static_cast<std::int64_t>(std::ceil((hi[a] - origin[a]) / h)) + 2;
+  return Grid(origin, h, n);
+}
+
+/// Unit vector of a grid edge from `node` (its direction as seen from that node).
+Vec3 edge_dir_from(const Grid& g, GridIndex e, GridIndex node) {
+  const auto en = g.edge_nodes(e);
+  const GridIndex other = en[0] == node ? en[1] : en[0];
+  return (g.node_position(other) - g.node_position(node)).normalized();
+}
+
+/// Checks the ownership invariants around every vertex node, independently of the stage's own
+/// bookkeeping: each owned face at the node has exactly one adjacent cell of the volume; each owned
+/// edge at the node is between two owned faces; the node's owned edges are the vertex's curve ends.
+void check_vertex_neighbourhoods(const BRep& b, const Embedding& emb, const VertexEmbedding& ve) {
+  const Grid& g = emb.grid();
+  for (VertexId v = 0; v < b.num_vertices(); ++v) {
+    const VertexChoice& vc = ve.vertices[v];
+    if (vc.status != VertexStatus::Embedded) continue;
+    EXPECT_EQ(emb.node_owner(vc.node), v);
+    for (const StarChoice& sc : vc.stars) {
+      for (const SectorChoice& sec : sc.sectors) {
+        for (GridIndex f : sec.grid_faces) {
+          EXPECT_EQ(emb.face_owner(f), sec.surface);
+          const auto fn = g.face_nodes(f);
+          EXPECT_TRUE(std::count(fn.begin(), fn.end(), vc.node)) << "face not at the vertex node";
+          const auto fc = g.face_cells(f);
+          int inside = 0;
+          for (GridIndex c : fc) inside += (c != kNoGrid && emb.cell_owner(c) == sc.volume);
+          EXPECT_EQ(inside, 1) << "vertex " << v << " face " << f;
+        }
+      }
+      for (GridIndex c : sc.inside_cells) {
+        EXPECT_EQ(emb.cell_owner(c), sc.volume);
+        const auto cn = g.cell_nodes(c);
+        EXPECT_TRUE(std::count(cn.begin(), cn.end(), vc.node));
+      }
+    }
+    std::set<CurveId> curves;
+    for (const CurveEndChoice& e : vc.ends) {
+      ASSERT_NE(e.grid_edge, kNoGrid);
+      EXPECT_EQ(emb.edge_owner(e.grid_edge), e.curve);
+      const auto en = g.edge_nodes(e.grid_edge);
+      EXPECT_TRUE(en[0] == vc.node || en[1] == vc.node);
+      EXPECT_EQ(ve.find_end(v, e.curve, e.at_start), &e);
+    }
+  }
+}
+
+struct StageRun {
+  EmbedReport report;
+  VertexEmbedding ve;
+};
+
+StageRun run_stage(const BRep& b, Embedding& emb, const VertexOptions& opt = {}) {
+  const BRepQuery q(b);
+  StageRun r;
+  r.report = embed_vertices(b, q, emb, opt, &r.ve);
+  return r;
+}
+
+void expect_box_corners(const BRep& b, const Embedding& emb, const VertexEmbedding& ve) {
+  const Grid& g = emb.grid();
+  Vec3 centre = Vec3::Zero();
+  for (VertexId v = 0; v < 8; ++v) centre += b.vertex_point(v) / 8.0;
+  for (VertexId v = 0; v < 8; ++v) {
+    const VertexChoice& vc = ve.vertices[v];
+    ASSERT_EQ(vc.status, VertexStatus::Embedded) << "vertex " << v;
+    // The node is the nearest to the corner.
+    EXPECT_EQ(vc.coord, g.nearest_node(b.vertex_point(v)));
+    // 3 half-edges, each along its box edge (towards the other end of the curve).
+    ASSERT_EQ(vc.ends.size(), 3u);
+    for (const CurveEndChoice& e : vc.ends) {
+      const Curve& cu = b.curves[e.curve];
+      const Vec3 along = (b.vertex_point(e.at_start ? cu.end : cu.start) - b.vertex_point(v)).normalized();
+      EXPECT_NEAR(edge_dir_from(g, e.grid_edge, vc.node).dot(along), 1.0, 1e-12) << "vertex " << v;
+    }
+    // 3 quarter faces, one per surface, each spanned by two of the chosen edges; 1 inside octant
+    // whose cell lies towards the box centre.
+    ASSERT_EQ(vc.stars.size(), 1u);
+    const StarChoice& sc = vc.stars[0];
+    ASSERT_EQ(sc.sectors.size(), 3u);
+    std::set<SurfaceId> surfaces;
+    for (const SectorChoice& sec : sc.sectors) {
+      EXPECT_EQ(sec.grid_faces.size(), 1u);
+      EXPECT_EQ(sec.ideal_faces, 1);
+      EXPECT_NEAR(sec.m, 1.0, 1e-12);
+      surfaces.insert(sec.surface);
+    }
+    EXPECT_EQ(surfaces.size(), 3u);
+    ASSERT_EQ(sc.inside_cells.size(), 1u);
+    const Vec3 to_cell = g.cell_center(sc.inside_cells[0]) - g.node_position(vc.node);
+    const Vec3 to_centre = centre - b.vertex_point(v);
+    for (int a = 0; a < 3; ++a) EXPECT_GT(to_cell[a] * to_centre[a], 0.0) << "vertex " << v;
+    EXPECT_TRUE(sc.normals_agree);
+  }
+}
+
+TEST(EmbedVertices, BoxCornersOnNodes) {
+  const BRep b = box_brep(Vec3(0, 0, 0), Vec3(2, 1.5, 1), 2);
+  Embedding emb(grid_over(Vec3(-0.5, -0.5, -0.5), 0.25, Vec3(2, 1.5, 1)));
+  const StageRun r = run_stage(b, emb);
+  EXPECT_TRUE(r.report.ok()) << (r.report.failures.empty() ? "" : r.report.failures[0].reason);
+  expect_box_corners(b, emb, r.ve);
+  check_vertex_neighbourhoods(b, emb, r.ve);
+  EXPECT_EQ(emb.node_owners().size(), 8u);
+  EXPECT_EQ(emb.edge_owners().size(), 24u);  // 8 corners x 3 (the box edges are longer than a cell)
+  EXPECT_EQ(emb.face_owners().size(), 24u);
+  EXPECT_EQ(emb.count_owned_cells(), 8);
+}
+
+TEST(EmbedVertices, BoxCornersOffNodes) {
+  const BRep b = box_brep(Vec3(0.11, -0.07, 0.3), Vec3(1.93, 1.38, 1.21), 3);
+  Embedding emb(grid_over(Vec3(-0.5, -0.5, -0.5), 0.25, Vec3(2, 1.5, 1.3)));
+  const StageRun r = run_stage(b, emb);
+  EXPECT_TRUE(r.report.ok());
+  expect_box_corners(b, emb, r.ve);
+  check_vertex_neighbourhoods(b, emb, r.ve);
+}
+
+TEST(EmbedVertices, RotatedGridTransform) {
+  // The geometry is mapped into grid space: a box rotated by 90 degrees about z, with a transform
+  // that rotates it back, embeds like an axis-aligned one.
+  const BRep b = box_brep(Vec3(0, 0, 0), Vec3(1.5, 2, 1), 1);
+  GridTransform xf;
+  xf.rotation = Eigen::AngleAxisd(0.5 * 3.14159265358979323846, Vec3::UnitZ()).toRotationMatrix();
+  // Grid space: x_g = R x; the box maps to [-2, 0] x [0, 1.5] x [0, 1].
+  const Grid base = grid_over(Vec3(-2.5, -0.5, -0.5), 0.25, Vec3(0.5, 2, 1.5));
+  Embedding emb(Grid(base.origin(), base.spacing(), base.cells(), xf));
+  const StageRun r = run_stage(b, emb);
+  EXPECT_TRUE(r.report.ok());
+  for (VertexId v = 0; v < 8; ++v) {
+    const VertexChoice& vc = r.ve.vertices[v];
+    ASSERT_EQ(vc.status, VertexStatus::Embedded);
+    EXPECT_NEAR((emb.grid().node_position(vc.node) - xf.to_grid(b.vertex_point(v))).norm(), 0.0, 1e-9);
+    EXPECT_EQ(vc.stars[0].inside_cells.size(), 1u);
+  }
+  check_vertex_neighbourhoods(b, emb, r.ve);
+}
+
+TEST(EmbedVertices, Deterministic) {
+  const BRep b = box_brep(Vec3(0.11, -0.07, 0.3), Vec3(1.93, 1.38, 1.21), 2);
+  const Grid g = grid_over(Vec3(-0.5, -0.5, -0.5), 0.25, Vec3(2, 1.5, 1.3));
+  Embedding e1(g), e2(g);
+  run_stage(b, e1);
+  run_stage(b, e2);
+  EXPECT_EQ(e1.sorted_nodes(), e2.sorted_nodes());
+  EXPECT_EQ(e1.sorted_edges(), e2.sorted_edges());
+  EXPECT_EQ(e1.sorted_faces(), e2.sorted_faces());
+  EXPECT_EQ(e1.cell_owners(), e2.cell_owners());
+}
+
+TEST(EmbedVertices, CollisionOfCloseVertices) {
+  // A plate 0.1 thick on a grid of 0.25: each top corner wants the node of the bottom corner below.
+  const BRep b = box_brep(Vec3(0, 0, 0), Vec3(1, 1, 0.1), 1);
+  Embedding emb(grid_over(Vec3(-0.5, -0.5, -0.5), 0.25, Vec3(1, 1, 0.1)));
+  const StageRun r = run_stage(b, emb);
+  std::set<GridIndex> nodes;
+  const Grid& g = emb.grid();
+  for (VertexId v = 0; v < 8; ++v) {
+    const VertexChoice& vc = r.ve.vertices[v];
+    ASSERT_NE(vc.node, kNoGrid);
+    nodes.insert(vc.node);
+    const Vec3 p = b.vertex_point(v);
+    const bool bottom = p.z() < 0.05;
+    // The closer (bottom) corner keeps the nearest node; the top one moves.
+    EXPECT_EQ(vc.displaced, !bottom);
+    if (bottom) {
+      EXPECT_EQ(vc.coord, g.nearest_node(p));
+    } else {
+      // Displaced to the nearest free node: the one above (adjacent only to its own bottom corner,
+      // with which it shares a curve), not to a farther node.
+      Int3 want = g.nearest_node(p);
+      want[2] += 1;
+      EXPECT_EQ(vc.coord, want);
+    }
+  }
+  EXPECT_EQ(nodes.size(), 8u);  // collision-free
+  EXPECT_TRUE(std::any_of(r.report.notes.begin(), r.report.notes.end(),
+                          [](const std::string& n) { return n.find("collision resolution") != std::string::npos; }));
+  // The plate is one cell thick: every corner still embeds consistently.
+  EXPECT_TRUE(r.report.ok()) << (r.report.failures.empty() ? "" : r.report.failures[0].reason);
+  check_vertex_neighbourhoods(b, emb, r.ve);
+}
+
+TEST(EmbedVertices, AssignNodesAvoidsUnrelatedNeighbours) {
+  // Three vertices wanting node (2,2,2); vertex 0 is the closest. Vertex 1 is related to 0 (a curve),
+  // vertex 2 is not: vertex 2 must avoid the nodes adjacent to vertex 0's node when it can.
+  const Grid g(Vec3(0, 0, 0), 1.0, {6, 6, 6});
+  const std::vector<Vec3> pts{Vec3(2.0, 2.0, 2.0), Vec3(2.3, 2.0, 2.0), Vec3(1.8, 2.0, 2.1)};
+  const std::vector<std::vector<VertexId>> related{{1}, {0}, {}};
+  std::vector<bool> displaced;
+  const auto c = assign_vertex_nodes(g, pts, related, 2, &displaced);
+  EXPECT_EQ(c[0], (Int3{2, 2, 2}));
+  EXPECT_FALSE(displaced[0]);
+  EXPECT_TRUE(displaced[1]);
+  EXPECT_TRUE(displaced[2]);
+  // Vertex 1 (processed first: closer to the node it wanted) takes the nearest free node (3,2,2).
+  EXPECT_EQ(c[1], (Int3{3, 2, 2}));
+  // Vertex 2 takes the nearest free node not adjacent to vertex 0's or vertex 1's node, which is
+  // brute-forced here over the search box.
+  auto adjacent = [](const Int3& a, const Int3& b) {
+    return std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]) == 1;
+  };
+  double best = 1e300;
+  Int3 want{};
+  for (std::int64_t k = 0; k <= 4; ++k)
+    for (std::int64_t j = 0; j <= 4; ++j)
+      for (std::int64_t i = 0; i <= 4; ++i) {
+        const Int3 n{i, j, k};
+        if (n == c[0] || n == c[1] || adjacent(n, c[0]) || adjacent(n, c[1])) continue;
+        const double d = (g.node_position(n) - pts[2]).squaredNorm();
+        if (d < best - 1e-12) {
+          best = d;
+          want = n;
+        }
+      }
+  EXPECT_EQ(c[2], want);
+  EXPECT_FALSE(adjacent(c[2], c[0]));
+  EXPECT_THROW((void)assign_vertex_nodes(g, pts, std::vector<std::vector<VertexId>>(2), 2), InvalidInput);
+}
+
+TEST(EmbedVertices, PyramidApexValence4) {
+  const BRep b = generate_model("pyramid4");
+  // The apex is the vertex at (0, 0, 1).
+  VertexId apex = kNone;
+  for (VertexId v = 0; v < b.num_vertices(); ++v) {
+    if ((b.vertex_point(v) - Vec3(0, 0, 1)).norm() < 1e-9) apex = v;
+  }
+  ASSERT_NE(apex, kNone);
+  Embedding emb(grid_over(Vec3(-1.5, -1.5, -0.5), 0.25, Vec3(1, 1, 1)));
+  const StageRun r = run_stage(b, emb);
+  const VertexChoice& vc = r.ve.vertices[apex];
+  ASSERT_EQ(vc.status, VertexStatus::Embedded);
+  EXPECT_NEAR((emb.grid().node_position(vc.node) - Vec3(0, 0, 1)).norm(), 0.0, 1e-12);
+  // 4 distinct half-edges.
+  ASSERT_EQ(vc.ends.size(), 4u);
+  std::set<int> hes;
+  for (const CurveEndChoice& e : vc.ends) hes.insert(e.half_edge);
+  EXPECT_EQ(hes.size(), 4u);
+  // 4 surfaces' paths forming a simple cycle.
+  ASSERT_EQ(vc.stars.size(), 1u);
+  const StarChoice& sc = vc.stars[0];
+  ASSERT_EQ(sc.sectors.size(), 4u);
+  std::vector<int> cycle;
+  std::set<SurfaceId> surfaces;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto& p = sc.sectors[i].path;
+    ASSERT_GE(p.size(), 2u);
+    if (i > 0) {
+      EXPECT_EQ(p.front(), sc.sectors[i - 1].path.back());
+    }
+    cycle.insert(cycle.end(), p.begin(), p.end() - 1);
+    surfaces.insert(sc.sectors[i].surface);
+  }
+  EXPECT_EQ(sc.sectors.back().path.back(), sc.sectors.front().path.front());
+  EXPECT_EQ(surfaces.size(), 4u);
+  const nodegraph::CycleSplit split = nodegraph::split_cycle(cycle);
+  ASSERT_TRUE(split.valid);
+  EXPECT_EQ(split.right, sc.inside);
+  // The inside octants lie below the apex (z < 0 side of the node), and include all 4 lower ones
+  // or a subset consistent with the side faces; every inside cell centre is below the apex.
+  ASSERT_FALSE(sc.inside_cells.empty());
+  for (GridIndex c : sc.inside_cells) EXPECT_LT(emb.grid().cell_center(c).z(), 1.0);
+  for (int o = 4; o < 8; ++o) EXPECT_FALSE(sc.inside & (1u << o)) << "octant above the apex";
+  EXPECT_TRUE(sc.normals_agree);
+  check_vertex_neighbourhoods(b, emb, r.ve);
+  // The base corners (valence 3) embed too.
+  EXPECT_TRUE(r.report.ok()) << (r.report.failures.empty() ? "" : r.report.failures[0].reason);
+}
+
+TEST(EmbedVertices, PyramidValence7IsDiagnosed) {
+  const BRep b = generate_model("pyramid7");
+  Embedding emb(grid_over(Vec3(-1.5, -1.5, -0.5), 0.25, Vec3(1, 1, 1)));
+  const StageRun r = run_stage(b, emb);
+  int valence_failures = 0;
+  for (const EntityDiagnostic& d : r.report.failures) {
+    if (d.kind != "valence") continue;
+    ++valence_failures;
+    EXPECT_EQ(d.entity.dim, Dim::Vertex);
+    EXPECT_NEAR((d.where - Vec3(0, 0, 1)).norm(), 0.0, 1e-9);
+    EXPECT_EQ(d.suggested_cell_size, 0.0);
+    EXPECT_NE(d.reason.find("6 edges"), std::string::npos);
+    EXPECT_EQ(r.ve.vertices[d.entity.id].status, VertexStatus::Valence);
+    EXPECT_EQ(emb.node_owner(r.ve.vertices[d.entity.id].node), d.entity.id);  // the node is still held
+  }
+  EXPECT_EQ(valence_failures, 1);
+}
+
+TEST(EmbedVertices, TwoVolumesShareTheInterfacePath) {
+  // Two boxes sharing the face x = 1: the 4 interface corners have one star per volume; the
+  // interface surface's faces are the same for both, the inside cells of the two volumes differ.
+  const BRep b = two_box_brep(1);
+  Embedding emb(grid_over(Vec3(-0.5, -0.5, -0.5), 0.25, Vec3(2, 1, 1)));
+  const StageRun r = run_stage(b, emb);
+  EXPECT_TRUE(r.report.ok()) << (r.report.failures.empty() ? "" : r.report.failures[0].reason);
+  int interface_vertices = 0;
+  for (VertexId v = 0; v < b.num_vertices(); ++v) {
+    const VertexChoice& vc = r.ve.vertices[v];
+    ASSERT_EQ(vc.status, VertexStatus::Embedded);
+    if (vc.stars.size() != 2) continue;
+    ++interface_vertices;
+    EXPECT_EQ(vc.ends.size(), 4u);
+    EXPECT_EQ(vc.stars[0].inside & vc.stars[1].inside, 0);
+    EXPECT_EQ(vc.stars[0].inside_cells.size(), 1u);
+    EXPECT_EQ(vc.stars[1].inside_cells.size(), 1u);
+  }
+  EXPECT_EQ(interface_vertices, 4);
+  // Every owned face next to a vertex node has exactly one cell per adjacent volume.
+  for (const auto& [f, s] : emb.sorted_faces()) {
+    const auto fc = emb.grid().face_cells(f);
+    const Surface& su = b.surfaces[s];
+    const VolumeId c0 = emb.cell_owner(fc[0]), c1 = emb.cell_owner(fc[1]);
+    if (su.outer == kNone) {
+      EXPECT_EQ((c0 == su.inner) + (c1 == su.inner), 1);
+    } else {
+      EXPECT_TRUE((c0 == su.inner && c1 == su.outer) || (c0 == su.outer && c1 == su.inner)) << "face " << f;
+    }
+  }
+}
+
+TEST(EmbedVertices, ClaimsOfOthersAreRespected) {
+  // Every grid edge at corner 0's node is already owned by a curve that does not end there: the
+  // corner cannot be embedded (diagnosed as a collision), nothing else is taken from the owner, and
+  // the other corners are unaffected.
+  const BRep b = box_brep(Vec3(0, 0, 0), Vec3(1, 1, 1), 1);
+  Embedding emb(grid_over(Vec3(-0.5, -0.5, -0.5), 0.25, Vec3(1, 1, 1)));
+  const Grid& g = emb.grid();
+  const Int3 corner = g.nearest_node(b.vertex_point(0));
+  const CurveId foreign = 11;  // the z edge at (hi, hi): not incident to vertex 0
+  std::vector<GridIndex> taken;
+  for (int h = 0; h < 6; ++h) {
+    const GridIndex e = nodegraph::half_edge_grid_edge(g, corner, h);
+    ASSERT_TRUE(emb.claim_edge(e, foreign));
+    taken.push_back(e);
+  }
+  const StageRun r = run_stage(b, emb);
+  ASSERT_EQ(r.report.failures.size(), 1u);
+  const EntityDiagnostic& d = r.report.failures[0];
+  EXPECT_EQ(d.kind, "collision");
+  EXPECT_EQ(d.entity, (EntityRef{Dim::Vertex, 0}));
+  EXPECT_EQ(d.where, b.vertex_point(0));
+  EXPECT_GT(d.suggested_cell_size, 0.0);
+  EXPECT_LT(d.suggested_cell_size, g.spacing());
+  EXPECT_EQ(r.ve.vertices[0].status, VertexStatus::Collision);
+  for (GridIndex e : taken) EXPECT_EQ(emb.edge_owner(e), foreign);
+  for (int o = 0; o < 8; ++o) {
+    const GridIndex c = nodegraph::octant_grid_cell(g, corner, o);
+    EXPECT_EQ(emb.cell_owner(c), kNone);
+  }
+  for (VertexId v = 1; v < 8; ++v) EXPECT_EQ(r.ve.vertices[v].status, VertexStatus::Embedded);
+}
+
+TEST(EmbedVertices, ProgressAndCancel) {
+  const BRep b = box_brep(Vec3(0, 0, 0), Vec3(1, 1, 1), 1);
+  Embedding emb(grid_over(Vec3(-0.5, -0.5, -0.5), 0.25, Vec3(1, 1, 1)));
+  VertexOptions opt;
+  double last = -1.0;
+  bool monotone = true;
+  opt.progress = [&](std::string_view stage, double f) {
+    EXPECT_EQ(stage, "embed vertices");
+    monotone = monotone && f >= last;
+    last = f;
+    return true;
+  };
+  run_stage(b, emb, opt);
+  EXPECT_TRUE(monotone);
+  EXPECT_EQ(last, 1.0);
+  Embedding emb2(emb.grid());
+  opt.progress = [](std::string_view, double f) { return f < 0.5; };
+  EXPECT_THROW(run_stage(b, emb2, opt), Cancelled);
+}
+
+}  // namespace
+}  // namespace hexembed
