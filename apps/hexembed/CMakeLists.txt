@@ -4,4 +4,6 @@ target_link_libraries(hexembed PRIVATE hexembed::cad hexembed::embed hexembed::m
                       hexembed::quality hexembed::io hexembed::complete CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(hexembed PRIVATE HEXEMBED_VERSION="${PROJECT_VERSION}")
 hexembed_warnings(hexembed)
+# build/hexembed, where the README and scripts expect it
+set_target_properties(hexembed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS hexembed RUNTIME DESTINATION bin)

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
                "hexembed"};
   app.set_version_flag("--version", "hexembed " HEXEMBED_VERSION);
   app.require_subcommand(1);
+  app.fallthrough();  // -q and --threads also after the subcommand
   CommonOptions common;
   app.add_flag("-q,--quiet", common.quiet, "No progress bar or informational lines");
   app.add_option("--threads", common.threads, "Worker threads (0 = all cores); the output does not depend on it")

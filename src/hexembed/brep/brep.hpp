@@ -13,6 +13,8 @@
 
 #include "hexembed/core/types.hpp"
 
+#include <Eigen/Geometry>  // Vec3::cross for everyone computing normals
+
 #include <array>
 #include <string>
 #include <vector>
@@ -54,7 +56,7 @@ struct VertexStar {
 struct Vertex {
   Index point = kNone;            ///< index into BRep::points
   std::vector<CurveId> curves;    ///< incident curves (a closed curve through the vertex once)
-  std::vector<VertexStar> stars;  ///< one cyclic order per volume around the vertex
+  std::vector<VertexStar> stars;  ///< one cyclic order per volume around the vertex (finalize.hpp)
   std::string name;
 };
 
@@ -96,9 +98,9 @@ struct ImportInfo {
   double unit_to_metre = 0.0;  ///< 0 when unknown
   // Counts as the CAD kernel sees them (after imprinting solids), before excluding anything.
   Index kernel_vertices = 0, kernel_edges = 0, kernel_faces = 0, kernel_solids = 0;
-  Index seam_edges = 0;        ///< edges merged away (a parametrisation artefact, not a feature)
-  Index degenerate_edges = 0;  ///< edges collapsed to a point (poles, apexes)
-  Index seam_only_vertices = 0;  ///< kernel vertices that end no feature curve (dropped)
+  Index seam_edges = 0;                  ///< edges merged away (a parametrisation artefact, not a feature)
+  Index degenerate_edges = 0;            ///< edges collapsed to a point (poles, apexes)
+  Index seam_only_vertices = 0;          ///< kernel vertices that end no feature curve (dropped)
   double tessellation_deflection = 0.0;  ///< chordal deflection used, model units
   double feature_angle_deg = 0.0;        ///< triangle meshes: feature angle used
   std::vector<std::string> warnings;     ///< things the user should know (sewn, healed, ...)

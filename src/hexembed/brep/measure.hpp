@@ -13,10 +13,10 @@ class BRepQuery;
 
 /// A local feature size: a place where the model is thin or two entities are close.
 struct FeatureSize {
-  double size = 0.0;   ///< model units
+  double size = 0.0;  ///< model units
   Vec3 where = Vec3::Zero();
-  EntityRef a, b;      ///< the entities involved (e.g. the two surfaces across a thin wall)
-  std::string kind;    ///< "short curve", "thin wall", "narrow gap", "small surface"
+  EntityRef a, b;    ///< the entities involved (e.g. the two surfaces across a thin wall)
+  std::string kind;  ///< "short curve", "thin wall", "narrow gap", "small surface"
 };
 
 /// Summary figures of a B-Rep.
@@ -30,8 +30,16 @@ struct BRepStats {
   Index triangles = 0;
 };
 
-/// Computes the summary. The feature-size search casts rays along inward normals from triangle
-/// centroids (thin walls) and outward (narrow gaps), and measures curves; O(triangles log triangles).
+/// Computes the summary (model units). `smallest_feature` is the smallest of:
+/// - "short curve": the shortest curve polyline (where = its arc-length midpoint, a = the curve);
+/// - "thin wall": from each triangle centroid a ray into each adjacent volume (-n into `inner`,
+///   +n into `outer`) to its first crossing (`BRepQuery::first_hit`); the distance counts unless
+///   the surface crossed shares a curve with the source surface (reached across a corner, not
+///   across the material). where = the ray's midpoint, a = source surface, b = surface hit;
+/// - "narrow gap": the same outward (+n where `outer` is kNone) through the space outside.
+/// Ties go to the smaller (dimension, id) of a, then b (a curve before a wall of the same size).
+/// O(T) rays for T triangles, in parallel over fixed chunks (same result for any thread count).
+/// `query` must have been built on `brep`. An empty model gives a default (size 0) feature.
 BRepStats measure_brep(const BRep& brep, const BRepQuery& query);
 
 /// Number of curve ends at vertex v (its valence in the paper's sense: curves to pair with grid edges).

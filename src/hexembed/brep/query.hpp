@@ -41,7 +41,10 @@ struct RayHit {
 /// BVHs over a B-Rep's triangles and curve segments. Holds a reference: the B-Rep must outlive it.
 class BRepQuery {
  public:
-  /// Builds the BVHs. Throws std::runtime_error if Embree cannot be initialised.
+  /// Builds the BVHs: one Embree scene per surface and per curve, and one over all triangles and
+  /// one over all segments for rays and the "any" queries (user geometries: float boxes, relative
+  /// to the model's centre and padded outward; double math in the callbacks). Cost O(T log T),
+  /// memory ~2 BVHs over the T triangles. Throws std::runtime_error if Embree cannot be initialised.
   explicit BRepQuery(const BRep& brep);
   ~BRepQuery();
   BRepQuery(const BRepQuery&) = delete;
@@ -49,21 +52,45 @@ class BRepQuery {
 
   [[nodiscard]] const BRep& brep() const { return brep_; }
 
-  /// Closest point on surface `s` to `p`.
+  /// Closest point on surface `s` to `p` (ties between facets at equal distance go to the smallest
+  /// triangle id). Throws InvalidInput if `s` is out of range.
   [[nodiscard]] SurfacePoint closest_on_surface(SurfaceId s, const Vec3& p) const;
-  /// Closest point on any surface to `p`.
+  /// Closest point on any surface to `p` (ties: smallest surface, then triangle; surface = kNone and
+  /// distance = +inf when the model has no surfaces).
   [[nodiscard]] SurfacePoint closest_on_any_surface(const Vec3& p) const;
-  /// Closest point on curve `c` to `p`.
+  /// Closest point on curve `c` to `p` (ties: smallest segment). Throws InvalidInput if `c` is out
+  /// of range.
   [[nodiscard]] CurvePoint closest_on_curve(CurveId c, const Vec3& p) const;
   /// Closest point on any curve to `p` (curve = kNone when the model has no curves).
   [[nodiscard]] CurvePoint closest_on_any_curve(const Vec3& p) const;
 
   /// Every crossing of the infinite-forward ray origin + t*dir, t > 0, with any surface, sorted by t
-  /// (ties by surface, then triangle). `hits` is cleared first.
+  /// (ties by surface, then triangle). `hits` is cleared first. Intersections are computed in double
+  /// with a watertight ray-triangle test (Woop, Benthin, Wald 2013), so a ray through an edge or a
+  /// vertex shared by triangles is never missed; hits of one surface at one point (t within 1e-12
+  /// relative to the ray's extent over the model) with the same `along_normal` are reported once
+  /// (the smallest triangle id). A zero or non-finite `dir` gives no hits.
   void ray_hits(const Vec3& origin, const Vec3& dir, std::vector<RayHit>& hits) const;
+
+  /// The nearest crossing with t > t_min of the ray origin + t*dir (ties by surface, triangle);
+  /// false (hit untouched) when there is none. Cheaper than `ray_hits` (the BVH walk stops early).
+  bool first_hit(const Vec3& origin, const Vec3& dir, double t_min, RayHit& hit) const;
 
   /// The volume containing `p` (kNone outside): majority over several ray directions, each ray
   /// walked hit by hit through the surfaces' inner/outer volumes. Robust on real tessellations.
+  ///
+  /// Each walk follows a fixed line through p, from outside the model's bounding box (state kNone)
+  /// on the side where the line leaves the box sooner (fewer crossings to walk), to p, setting the
+  /// state to `volume_after(hit)` at each crossing. Crossings at one
+  /// point (within the `ray_hits` tolerance) are taken together: a surface touched from both sides
+  /// there (a tangential graze) is ignored; if the remaining crossings disagree on the volume after
+  /// them, or a crossing's volume before it differs from the state, the walk counts as unreliable.
+  /// The directions d are five fixed unit vectors, near the diagonals of the octants, perturbed by
+  /// irrational offsets (never parallel to an axis, a face diagonal or a lattice direction):
+  /// normalize(+-(1 + sqrt(k)/m), ...) as listed in query.cpp. Three walks are made; if they are
+  /// reliable and agree that is the answer, else two more and the majority of the reliable walks
+  /// (of all walks when none is reliable) wins, ties to the earlier walk.
+  /// A point on a surface (within rounding) may be reported on either side.
   [[nodiscard]] VolumeId locate(const Vec3& p) const;
 
   /// The volume a ray is in just after `hit` (uses the surface's inner/outer and `along_normal`).

@@ -2,6 +2,7 @@
 
 #include "hexembed/core/errors.hpp"
 #include "hexembed/embed/edge_star.hpp"
+#include "hexembed/embed/metrics.hpp"
 #include "hexembed/embed/surfaces.hpp"
 
 #include <fmt/format.h>
@@ -40,12 +41,6 @@ Vec3 unit_or_zero(const Vec3& v) {
 }
 
 }  // namespace
-
-int ideal_count(double theta) {
-  if (theta <= 0.75 * kPi) return 1;
-  if (theta <= 1.25 * kPi) return 2;
-  return 3;
-}
 
 CurveSides::CurveSides(const BRep& brep) : brep_(brep) {
   // Step 1: every curve segment as an undirected key.
@@ -128,7 +123,7 @@ DihedralFrame CurveSides::frame(const BRepQuery& query, CurveId c, VolumeId v, c
 }
 
 std::array<CellRun, 12> ranked_runs(const DihedralFrame& g, int axis) {
-  const int j = ideal_count(g.theta);
+  const int j = ideal_face_count(g.theta);  // eq. 3, here the number of cells at the edge
   const double psi = angle_about(g.bisector, axis);
   struct Scored {
     CellRun run;
@@ -270,6 +265,37 @@ EmbedReport embed_curve_cells(const BRepQuery& query, const CurveEmbedding& curv
   return report;
 }
 
+namespace {
+
+/// The two grid edges of face f that touch node n.
+std::array<GridIndex, 2> edges_at_node(const Grid& grid, GridIndex f, GridIndex n) {
+  std::array<GridIndex, 2> out{kNoGrid, kNoGrid};
+  int k = 0;
+  for (GridIndex e : face_edges(grid, f)) {
+    const auto en = grid.edge_nodes(e);
+    if ((en[0] == n || en[1] == n) && k < 2) out[static_cast<std::size_t>(k++)] = e;
+  }
+  return out;
+}
+
+/// Walks the boundary of volume v around node n from face f (at edge `from`) across the boundary
+/// edges at n until edge `to`; returns the face reached there (kNoGrid when the walk fails). The faces
+/// passed lie on one side of a path through n that enters by `from` and leaves by `to`.
+GridIndex walk_around_node(const Embedding& emb, GridIndex n, GridIndex from, GridIndex f, GridIndex to, VolumeId v) {
+  const Grid& grid = emb.grid();
+  GridIndex edge = from, face = f;
+  for (int step = 0; step < 16 && face != kNoGrid; ++step) {
+    const auto two = edges_at_node(grid, face, n);
+    const GridIndex other = two[0] == edge ? two[1] : two[0];
+    if (other == to) return face;
+    face = front_step(emb, other, face, v);
+    edge = other;
+  }
+  return kNoGrid;
+}
+
+}  // namespace
+
 EmbedReport claim_curve_faces(const BRepQuery& query, const CurveEmbedding& curves, Embedding& embedding,
                               const CurveCellOptions& options) {
   const BRep& brep = query.brep();
@@ -277,6 +303,7 @@ EmbedReport claim_curve_faces(const BRepQuery& query, const CurveEmbedding& curv
   const GridTransform& tf = grid.transform();
   EmbedReport report;
   const CurveSides sides(brep);
+  std::size_t collisions = 0;
   for (CurveId c = 0; c < brep.num_curves(); ++c) {
     report_progress(options.progress, "curve faces", static_cast<double>(c) / std::max(1, brep.num_curves()));
     const CurvePath& path = curves.paths[static_cast<std::size_t>(c)];
@@ -284,54 +311,76 @@ EmbedReport claim_curve_faces(const BRepQuery& query, const CurveEmbedding& curv
     if (path.empty() || surfs.empty()) continue;
     const Surface& s0 = brep.surfaces[static_cast<std::size_t>(surfs[0])];
     const VolumeId v = s0.inner != kNone ? s0.inner : s0.outer;
-    for (GridIndex e : path.edges) {
-      auto fail = [&](const std::string& kind, const std::string& reason) {
-        EntityDiagnostic d;
-        d.entity = {Dim::Curve, c};
-        d.kind = kind;
-        d.where = tf.to_model(grid.edge_midpoint(e));
-        d.reason = reason;
-        d.suggested_cell_size = 0.5 * grid.spacing();
-        report.failures.push_back(d);
-      };
+    auto fail = [&](GridIndex e, const std::string& kind, const std::string& reason) {
+      EntityDiagnostic d;
+      d.entity = {Dim::Curve, c};
+      d.kind = kind;
+      d.where = tf.to_model(grid.edge_midpoint(e));
+      d.reason = reason;
+      d.suggested_cell_size = 0.5 * grid.spacing();
+      report.failures.push_back(d);
+    };
+    // Step 1: every chain edge must be a manifold boundary edge of v.
+    std::vector<std::array<GridIndex, 2>> faces(path.edges.size());
+    bool ok = true;
+    for (std::size_t i = 0; i < path.edges.size() && ok; ++i) {
       int first = 0, count = 0;
-      if (!boundary_run(embedding, e, v, &first, &count)) {
-        fail("off boundary", "one of its grid edges is not on the boundary of the volume's cells");
-        break;
+      ok = boundary_run(embedding, path.edges[i], v, &first, &count);
+      if (!ok) fail(path.edges[i], "off boundary", "one of its grid edges is not on the boundary of the volume's cells");
+      else faces[i] = run_faces(grid, path.edges[i], {first, count});
+    }
+    if (!ok) continue;
+    // Step 2: the sides at the first edge: the vertex stage's faces when it claimed them, else by
+    // proximity of the face centres to the two surfaces (eq. 1's P_M - P_G), else by rotation.
+    DihedralFrame f;
+    try {
+      f = sides.frame(query, c, v, tf.to_model(grid.edge_midpoint(path.edges[0])));
+    } catch (const TopologyError& err) {
+      fail(path.edges[0], "not two-sided", err.what());
+      continue;
+    }
+    GridIndex fa = faces[0][0], fb = faces[0][1];
+    {
+      const SurfaceId o0 = embedding.face_owner(fa), o1 = embedding.face_owner(fb);
+      bool swap = false;
+      if (o0 == f.b || o1 == f.a) {
+        swap = true;
+      } else if (o0 != f.a && o1 != f.b) {
+        const Vec3 c0 = tf.to_model(grid.face_center(fa)), c1 = tf.to_model(grid.face_center(fb));
+        const double keep = query.closest_on_surface(f.a, c0).distance + query.closest_on_surface(f.b, c1).distance;
+        const double flip = query.closest_on_surface(f.b, c0).distance + query.closest_on_surface(f.a, c1).distance;
+        Vec3 ax = Vec3::Zero();
+        ax[Grid::axis_of(path.edges[0])] = 1;
+        const bool rotation_a_first = tf.vector_to_grid(f.into_a).cross(tf.vector_to_grid(f.bisector)).dot(ax) >= 0;
+        swap = std::abs(keep - flip) > 1e-6 * grid.spacing() ? flip < keep : !rotation_a_first;
       }
-      DihedralFrame f;
-      try {
-        f = sides.frame(query, c, v, tf.to_model(grid.edge_midpoint(e)));
-      } catch (const TopologyError& err) {
-        fail("not two-sided", err.what());
-        break;
+      if (swap) std::swap(fa, fb);
+    }
+    // Step 3: carry the sides along the chain: at each node, walk the boundary around it from the
+    // previous edge's faces to the next edge (the faces on one side of the chain stay on that side).
+    for (std::size_t i = 0; i < path.edges.size(); ++i) {
+      if (i > 0) {
+        const GridIndex n = path.nodes[i];
+        const GridIndex na = walk_around_node(embedding, n, path.edges[i - 1], fa, path.edges[i], v);
+        const GridIndex nb = walk_around_node(embedding, n, path.edges[i - 1], fb, path.edges[i], v);
+        const bool fits = na != kNoGrid && nb != kNoGrid && na != nb &&
+                          ((na == faces[i][0] && nb == faces[i][1]) || (na == faces[i][1] && nb == faces[i][0]));
+        if (!fits) {
+          fail(path.edges[i], "twisted", "its two sides cannot be followed along its chain of grid edges");
+          break;
+        }
+        fa = na;
+        fb = nb;
       }
-      // Which face is whose: by proximity of the face centres to the two surfaces (the P_M - P_G term
-      // of eq. 1), which also holds where the surfaces meet tangentially (a fillet's edge); where
-      // that does not decide, by the rotation from surface a to surface b through the volume.
-      const std::array<GridIndex, 2> faces = run_faces(grid, e, {first, count});
-      const Vec3 c0 = tf.to_model(grid.face_center(faces[0])), c1 = tf.to_model(grid.face_center(faces[1]));
-      const double keep = query.closest_on_surface(f.a, c0).distance + query.closest_on_surface(f.b, c1).distance;
-      const double swap = query.closest_on_surface(f.b, c0).distance + query.closest_on_surface(f.a, c1).distance;
-      Vec3 ax = Vec3::Zero();
-      ax[Grid::axis_of(e)] = 1;
-      const bool rotation_a_first =
-          tf.vector_to_grid(f.into_a).cross(tf.vector_to_grid(f.bisector)).dot(ax) >= 0;
-      bool a_first = std::abs(keep - swap) > 1e-6 * grid.spacing() ? keep < swap : rotation_a_first;
-      // Faces claimed before (at a vertex, or by a neighbouring curve edge) decide the sides.
-      const SurfaceId oa = embedding.face_owner(faces[0]), ob = embedding.face_owner(faces[1]);
-      if (oa == f.a || ob == f.b) a_first = true;
-      if (oa == f.b || ob == f.a) a_first = (oa == f.a || ob == f.b) ? a_first : false;
-      const SurfaceId sa = a_first ? f.a : f.b, sb = a_first ? f.b : f.a;
-      if ((oa != kNone && oa != sa) || (ob != kNone && ob != sb)) {
-        fail("face collision", fmt::format("a face beside one of its grid edges already belongs to surface {}",
-                                           oa != kNone && oa != sa ? oa : ob));
-        break;
-      }
-      embedding.claim_face(faces[0], sa);
-      embedding.claim_face(faces[1], sb);
+      const SurfaceId oa = embedding.face_owner(fa), ob = embedding.face_owner(fb);
+      if (oa == kNone || oa == f.a) embedding.claim_face(fa, f.a);
+      else ++collisions;
+      if (ob == kNone || ob == f.b) embedding.claim_face(fb, f.b);
+      else ++collisions;
     }
   }
+  if (collisions > 0)
+    report.notes.push_back(fmt::format("{} faces beside curve edges were already another surface's", collisions));
   report_progress(options.progress, "curve faces", 1.0);
   return report;
 }

@@ -82,8 +82,4 @@ EmbedReport embed_curve_cells(const BRepQuery& query, const CurveEmbedding& curv
 EmbedReport claim_curve_faces(const BRepQuery& query, const CurveEmbedding& curves, Embedding& embedding,
                               const CurveCellOptions& options = {});
 
-/// eq. 3: the ideal number of faces (at a vertex) or cells (at a curve) for an angle theta in
-/// radians: 1 up to 3pi/4, 2 up to 5pi/4, 3 above.
-int ideal_count(double theta);
-
 }  // namespace hexembed

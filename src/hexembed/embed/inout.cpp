@@ -324,8 +324,9 @@ EmbedReport embed_inout(const BRepQuery& query, Embedding& embedding, const InOu
   const Grid& grid = embedding.grid();
   const GridTransform& xf = grid.transform();
   const ProgressFn& progress = options.progress;
-  if (embedding.count_owned_cells() != 0 || !embedding.node_owners().empty() || !embedding.edge_owners().empty() ||
-      !embedding.face_owners().empty())
+  const auto& cells0 = embedding.cell_owners();
+  if (std::any_of(cells0.begin(), cells0.end(), [](VolumeId v) { return v != kNone; }) ||
+      !embedding.node_owners().empty() || !embedding.edge_owners().empty() || !embedding.face_owners().empty())
     throw InvalidInput("embed_inout: the embedding already has owners (it needs a fresh one)");
   EmbedReport report;
   std::vector<VolumeId>& owner = embedding.cell_owners();
@@ -559,6 +560,9 @@ EmbedReport embed_inout(const BRepQuery& query, Embedding& embedding, const InOu
       if (edge_curve[i] != kNone && embedding.claim_edge(feature_edges[i].edge, edge_curve[i])) ++owned_edges;
     report.notes.push_back(fmt::format("in-out: {} boundary edges owned by curves", owned_edges));
   }
+
+  // Step 7: every cell is decided: the ones not kept are outside.
+  std::replace(owner.begin(), owner.end(), kNone, kExcluded);
   return report;
 }
 

@@ -60,8 +60,9 @@ void mark_intersected_cells(const BRep& brep, const Grid& grid, std::vector<std:
 /// an earlier vertex holds it, the next nearest free node and a "collision" failure in the report
 /// (no node at all: a "no boundary" failure); (5) each edge of those faces whose owned faces belong
 /// to at least two surfaces -> the curve nearest its midpoint, or, when that curve bounds fewer than
-/// two of those surfaces, the nearest curve that does. Notes give the counts. Throws InvalidInput
-/// when `embedding` already has owners, Cancelled, ResourceError (memory).
+/// two of those surfaces, the nearest curve that does; (6) the cells not kept become kExcluded
+/// (every cell is decided). Notes give the counts. Throws InvalidInput when `embedding` already has
+/// owners or labels, Cancelled, ResourceError (memory).
 EmbedReport embed_inout(const BRepQuery& query, Embedding& embedding, const InOutOptions& options);
 
 }  // namespace hexembed

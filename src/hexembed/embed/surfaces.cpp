@@ -73,6 +73,33 @@ bool manifold_octants(std::uint8_t mask) {
   return block_components(mask) == 1 && block_components(static_cast<std::uint8_t>(~mask)) == 1;
 }
 
+GridIndex front_step(const Embedding& embedding, GridIndex e, GridIndex f, VolumeId v, FrontMove* move) {
+  const Grid& grid = embedding.grid();
+  if (move) *move = FrontMove::None;
+  const int k = face_index_at_edge(grid, e, f);
+  if (k < 0) return kNoGrid;
+  const auto cells = grid.edge_cells(e);
+  const auto faces = edge_faces(grid, e);
+  auto in = [&](int q) {
+    const GridIndex c = cells[static_cast<std::size_t>(((q % 4) + 4) % 4)];
+    return c != kNoGrid && embedding.cell_owner(c) == v;
+  };
+  auto face = [&](int q) { return faces[static_cast<std::size_t>(((q % 4) + 4) % 4)]; };
+  // Face k lies between quadrants k-1 and k; exactly one of them is v's for a boundary face.
+  if (in(k) == in(k - 1)) return kNoGrid;
+  const int dirn = in(k) ? +1 : -1;  // M0 = quadrant k (walk counter-clockwise) or k-1 (clockwise)
+  const int m0 = dirn > 0 ? k : k - 1;
+  static constexpr FrontMove kMoves[3] = {FrontMove::Down, FrontMove::Forward, FrontMove::Up};
+  for (int step = 1; step <= 3; ++step) {
+    const int mi = m0 + dirn * step;  // M1, M2, M3
+    if (!in(mi)) {
+      if (move) *move = kMoves[step - 1];
+      return dirn > 0 ? face(mi) : face(mi + 1);
+    }
+  }
+  return kNoGrid;
+}
+
 bool boundary_run(const Embedding& embedding, GridIndex edge, VolumeId v, int* first, int* count) {
   const auto cells = embedding.grid().edge_cells(edge);
   int n = 0, start = -1, starts = 0;
@@ -303,25 +330,7 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
     }
     return kNoGrid;
   };
-  // The next face of the front at edge e after face f (paper Fig. 11): rotating about e from the
-  // outer cell M3 through the inner cell M0, the first face that leaves v: down (M0|M1), forward
-  // (M1|M2) or up (M2|M3): 0, 1 or 2 more cells of v at e.
-  auto next_face = [&](GridIndex e, GridIndex f, VolumeId v) -> GridIndex {
-    const int k = face_index_at_edge(grid, e, f);
-    if (k < 0) return kNoGrid;
-    const auto cells = grid.edge_cells(e);
-    const auto faces = edge_faces(grid, e);
-    auto cell = [&](int q) { return cells[static_cast<std::size_t>(((q % 4) + 4) % 4)]; };
-    auto face = [&](int q) { return faces[static_cast<std::size_t>(((q % 4) + 4) % 4)]; };
-    // face k lies between quadrants k-1 and k
-    const int dirn = labels.at(cell(k)) == v ? +1 : -1;  // M0 = quadrant k (ccw) or k-1 (cw)
-    const int m0 = dirn > 0 ? k : k - 1;
-    for (int step = 1; step <= 3; ++step) {
-      const int mi = m0 + dirn * step;  // M1, M2, M3
-      if (labels.at(cell(mi)) != v) return dirn > 0 ? face(mi) : face(mi + 1);
-    }
-    return kNoGrid;
-  };
+  auto next_face = [&](GridIndex e, GridIndex f, VolumeId v) { return front_step(embedding, e, f, v); };
   std::unordered_map<GridIndex, SurfaceId> face_surface;
   std::deque<GridIndex> front;
   for (const auto& [f, s] : embedding.sorted_faces()) {

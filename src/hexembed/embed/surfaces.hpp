@@ -57,6 +57,16 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
 /// order) when they are 1 to 3 contiguous ones; count 0 when e is not a manifold boundary edge of v.
 bool boundary_run(const Embedding& embedding, GridIndex edge, VolumeId v, int* first, int* count);
 
+/// How the front moves at a front edge (paper Fig. 11): rotating about the edge from the outer cell
+/// M3 of the current face through its inner cell M0, the next face leaves v right after M0 (Down:
+/// a convex corner, no new cell), after the next cell M1 (Forward: a plane, one more cell) or after
+/// M2 (Up: a concave corner, two more cells).
+enum class FrontMove { Down, Forward, Up, None };
+
+/// The next face of the front of volume v at grid edge `edge` after boundary face `face`
+/// (kNoGrid and FrontMove::None when `face` is not a boundary face of v at `edge`).
+GridIndex front_step(const Embedding& embedding, GridIndex edge, GridIndex face, VolumeId v, FrontMove* move = nullptr);
+
 /// Fills the undecided cells from `classification` (a volume id or kNone per cell, e.g. from
 /// classify_cells), repairs the manifoldness, keeps each volume's main component and assigns every
 /// boundary face to a surface by advancing fronts. Entities that cannot be completed (a leak, a

@@ -107,8 +107,10 @@ Vec3 Grid::face_center(GridIndex f) const {
 Int3 Grid::nearest_node(const Vec3& p) const {
   Int3 out{};
   for (int a = 0; a < 3; ++a) {
-    const double t = std::round((p[a] - origin_[a]) / h_);
-    out[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(t), 0, n_[a]);
+    // Clamp in floating point first: casting a far-away (or NaN) coordinate to an integer is UB.
+    double t = std::round((p[a] - origin_[a]) / h_);
+    t = std::isnan(t) ? 0.0 : std::clamp(t, 0.0, static_cast<double>(n_[a]));
+    out[a] = static_cast<std::int64_t>(t);
   }
   return out;
 }
@@ -116,8 +118,9 @@ Int3 Grid::nearest_node(const Vec3& p) const {
 Int3 Grid::containing_cell(const Vec3& p) const {
   Int3 out{};
   for (int a = 0; a < 3; ++a) {
-    const double t = std::floor((p[a] - origin_[a]) / h_);
-    out[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(t), 0, n_[a] - 1);
+    double t = std::floor((p[a] - origin_[a]) / h_);
+    t = std::isnan(t) ? 0.0 : std::clamp(t, 0.0, static_cast<double>(n_[a] - 1));
+    out[a] = static_cast<std::int64_t>(t);
   }
   return out;
 }
@@ -254,6 +257,8 @@ Grid make_grid(const std::vector<Vec3>& points, const std::vector<Vec3>& area_no
     throw InvalidInput("grid: give exactly one of a cell size or a number of cells");
   if (options.cell_size < 0 || !std::isfinite(options.cell_size))
     throw InvalidInput(fmt::format("grid: cell size {} is not positive", options.cell_size));
+  if (!(options.padding_cells >= 0) || !std::isfinite(options.padding_cells))
+    throw InvalidInput(fmt::format("grid: padding of {} cells is not a non-negative number", options.padding_cells));
   // Step 1: the frame.
   const GridTransform transform = options.align ? aligning_transform(points, area_normals) : GridTransform{};
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);

@@ -36,9 +36,17 @@ struct VerifyOptions {
   /// Match mesh entities to B-Rep entities by geometry (true, for meshes from other tools) or take
   /// mesh entity i as B-Rep entity i (false: hexembed's own meshes).
   bool match_by_geometry = true;
+  /// With a B-Rep and max_distance_cells > 0: allowed relative difference of the mesh volume and
+  /// the B-Rep volume (as hexcheck's --max-volume-error).
+  double max_volume_error = 0.05;
 };
 
-/// The outcome: a list of failures (each one sentence) and figures.
+/// The outcome: a list of failures (each one sentence, entities named by their 0-based ids; MSH tags
+/// are id + 1) and figures: hexes, nodes, median_edge (model units), min/mean_scaled_jacobian,
+/// inverted (hexes with scaled Jacobian <= 0), below_0.2, volume (model units cubed), empty_curves,
+/// vertices/curves/surfaces/volumes (mesh topology); with a B-Rep also brep_vertices/brep_curves
+/// (feature ones)/brep_surfaces/brep_volumes, max_surface_node_distance_cells,
+/// max_curve_node_distance_cells, max_vertex_distance_cells (in median hex edges) and volume_ratio.
 struct VerifyReport {
   std::vector<std::string> failures;
   std::map<std::string, double> figures;  ///< hexes, nodes, min_scaled_jacobian, ...
@@ -47,10 +55,18 @@ struct VerifyReport {
   [[nodiscard]] bool ok() const { return failures.empty(); }
 };
 
-/// Checks the mesh on its own (its topology from `mesh.topology`).
+/// Checks the mesh on its own (its topology from `mesh.topology`). Never throws for a bad mesh: array
+/// inconsistencies (indices out of range, size mismatches) are failures too, after which the other
+/// checks are skipped. Scaled Jacobian: Verdict's hex definition, the minimum of the normalised
+/// corner determinants at the 8 corners and of the principal axes at the centre.
 VerifyReport verify_mesh(const HexMesh& mesh, const VerifyOptions& options = {});
 
-/// `verify_mesh` plus matching against the B-Rep the mesh claims to represent.
+/// `verify_mesh` plus matching against the B-Rep the mesh claims to represent (skipped when the mesh
+/// checks cannot complete). Seam curves (bounding one surface twice) and degenerate curves are
+/// optional in the matching. With `match_by_geometry` the entities are matched greedily by the mean
+/// distance of (up to 200 of) their nodes, within tolerance_cells * median edge; otherwise mesh
+/// entity i is B-Rep entity i and the counts must agree. Euler characteristics are compared with the
+/// B-Rep surface's triangles; distances use `query` (closest_on_surface / closest_on_curve).
 VerifyReport verify_against_brep(const HexMesh& mesh, const BRep& brep, const BRepQuery& query,
                                  const VerifyOptions& options = {});
 

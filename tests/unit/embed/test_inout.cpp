@@ -51,16 +51,22 @@ std::vector<VolumeId> analytic_labels(const Grid& g, const Label& label) {
   return out;
 }
 
+/// The volume of cell c, kNone off the grid or when not in a volume (kNone or kExcluded).
+VolumeId volume_of(const Embedding& e, GridIndex c) {
+  if (c == kNoGrid) return kNone;
+  return e.cell_owner(c) < 0 ? kNone : e.cell_owner(c);
+}
+
 /// The faces between cells of different owners (or owned vs off the grid), sorted.
 std::vector<GridIndex> boundary_faces(const Embedding& e) {
   const Grid& g = e.grid();
   std::set<GridIndex> out;
   for (GridIndex c = 0; c < g.num_cells(); ++c) {
-    if (e.cell_owner(c) == kNone) continue;
+    if (volume_of(e, c) == kNone) continue;
     for (GridIndex f : g.cell_faces(c)) {
       const auto fc = g.face_cells(f);
-      const VolumeId a = fc[0] == kNoGrid ? kNone : e.cell_owner(fc[0]);
-      const VolumeId b = fc[1] == kNoGrid ? kNone : e.cell_owner(fc[1]);
+      const VolumeId a = volume_of(e, fc[0]);
+      const VolumeId b = volume_of(e, fc[1]);
       if (a != b) out.insert(f);
     }
   }
@@ -316,6 +322,8 @@ TEST_P(EmbedInoutBox, InsideOwnsSixPatchesEightVerticesTwelveEdges) {
   Embedding e(g);
   const EmbedReport r = embed_inout(q, e, {});
   EXPECT_TRUE(r.ok());
+  // Every cell is decided: a volume's or excluded.
+  for (VolumeId v : e.cell_owners()) EXPECT_TRUE(v == 0 || v == kExcluded);
   // Kept cells: the block of cells whose centres are in the box.
   std::array<std::pair<std::int64_t, std::int64_t>, 3> range;
   for (int a = 0; a < 3; ++a) range[a] = centre_range(g, a, bc.lo[a], bc.hi[a]);
@@ -423,7 +431,7 @@ TEST(EmbedInout, InsideOrIntersectedContainsInside) {
   EXPECT_EQ(both.count_owned_cells(), expect);  // every cell the closed box reaches into
   EXPECT_GT(both.count_owned_cells(), inside.count_owned_cells());
   for (GridIndex c = 0; c < g.num_cells(); ++c)
-    if (inside.cell_owner(c) != kNone) EXPECT_EQ(both.cell_owner(c), inside.cell_owner(c));
+    if (inside.cell_owner(c) >= 0) EXPECT_EQ(both.cell_owner(c), inside.cell_owner(c));
   // Every boundary face is owned by a surface; every vertex has a node.
   const auto faces = boundary_faces(both);
   EXPECT_EQ(both.face_owners().size(), faces.size());
@@ -460,8 +468,8 @@ TEST(EmbedInout, TwoVolumesInterfaceOwnedByTheSharedSurface) {
   Index interface = 0;
   for (const auto& [f, s] : e.sorted_faces()) {
     const auto fc = g.face_cells(f);
-    const VolumeId a = fc[0] == kNoGrid ? kNone : e.cell_owner(fc[0]);
-    const VolumeId c = fc[1] == kNoGrid ? kNone : e.cell_owner(fc[1]);
+    const VolumeId a = volume_of(e, fc[0]);
+    const VolumeId c = volume_of(e, fc[1]);
     ASSERT_NE(a, c);
     // Each face's surface lies between the face's two volumes.
     const Surface& su = b.surfaces[s];
@@ -578,6 +586,9 @@ TEST(EmbedInout, RefusesAnUsedEmbedding) {
   Embedding f(Grid(Vec3::Constant(-0.5), 0.5, {4, 4, 4}));
   f.claim_face(3, 0);
   EXPECT_THROW(embed_inout(q, f, {}), InvalidInput);
+  Embedding x(Grid(Vec3::Constant(-0.5), 0.5, {4, 4, 4}));
+  x.set_cell_owner(5, kExcluded);
+  EXPECT_THROW(embed_inout(q, x, {}), InvalidInput);
 }
 
 TEST(EmbedInout, ModelOutsideTheGridGivesAnEmptyBaseGridAndDiagnostics) {

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The main job as a user runs it: mesh the bundled L-bracket, check it, and the properties a user relies
+# on: byte-identical output for any thread count, ASCII and binary MSH agree, the JSON report, and a
+# meshing failure (valence 7) exits 1 with a per-entity diagnostic and writes nothing.
+source "$(dirname "$0")/lib.sh"
+MODEL="$SRC/examples/lbracket.step"
+[ -f "$MODEL" ] || { echo "missing $MODEL"; exit 1; }
+mkdir -p "$WORK/o"
+
+"$HEXEMBED" mesh "$MODEL" -o "$WORK/o/a.msh" -o "$WORK/o/a.vtu" --report "$WORK/o/r.json" --threads 1 -q 2>"$WORK/err"
+rc=$?
+[ $rc -eq 0 ] && pass || fail "mesh exited $rc: $(cat "$WORK/err")"
+[ -s "$WORK/o/a.msh" ] && [ -s "$WORK/o/a.vtu" ] && pass || fail "outputs missing"
+[ ! -s "$WORK/err" ] && pass || fail "--quiet still printed: $(cat "$WORK/err")"
+grep -q '"stages"' "$WORK/o/r.json" && grep -q '"peak_memory_bytes"' "$WORK/o/r.json" && grep -q '"hexes"' "$WORK/o/r.json" \
+  && pass || fail "report lacks stages/peak memory/counts"
+"$HEXEMBED" mesh "$MODEL" -o "$WORK/o/b.msh" --threads 2 -q && cmp -s "$WORK/o/a.msh" "$WORK/o/b.msh" \
+  && pass || fail "output differs between 1 and 2 threads"
+"$HEXEMBED" mesh "$MODEL" -o "$WORK/o/c.msh" --binary -q && pass || fail "binary mesh failed"
+"$HEXEMBED" check "$WORK/o/a.msh" --cad "$MODEL" >"$WORK/check" && grep -q '^PASS' "$WORK/check" \
+  && pass || fail "hexembed check rejects the mesh: $(tail -n 3 "$WORK/check")"
+"$HEXEMBED" check "$WORK/o/c.msh" >"$WORK/checkb" && grep -q '^PASS' "$WORK/checkb" \
+  && pass || fail "hexembed check rejects the binary mesh: $(tail -n 3 "$WORK/checkb")"
+if [ -n "$SHARED" ] && [ -f "$SHARED/tools/hexcheck.py" ] && /usr/bin/python3 -c 'import gmsh, numpy, scipy' 2>/dev/null; then
+  /usr/bin/python3 "$SHARED/tools/hexcheck.py" "$WORK/o/a.msh" --cad "$MODEL" >"$WORK/hc" 2>&1 \
+    && pass || fail "hexcheck.py rejects the mesh: $(tail -n 3 "$WORK/hc")"
+else
+  echo "skip: hexcheck.py or python3-gmsh absent"
+fi
+
+# A vertex of valence 7 cannot be embedded: exit 1, the diagnostic names the vertex, no mesh written.
+PYR7="$SHARED/models/paper/pyramid7.step"
+if [ -f "$PYR7" ]; then
+  "$HEXEMBED" mesh "$PYR7" --cells 20 -o "$WORK/o/p7.msh" 2>"$WORK/err7"
+  rc=$?
+  [ $rc -eq 1 ] && pass || fail "pyramid7 exited $rc, expected 1"
+  grep -q "vertex [0-9]*: valence" "$WORK/err7" && pass || fail "no valence diagnostic: $(cat "$WORK/err7")"
+  [ ! -e "$WORK/o/p7.msh" ] && pass || fail "a failed mesh was written"
+  [ -z "$(ls -A "$WORK/o" | grep -v -E '^(a|b|c)\.(msh|vtu)$|^r\.json$')" ] && pass || fail "stray files: $(ls -A "$WORK/o")"
+else
+  echo "skip: ../shared/models/paper/pyramid7.step absent"
+fi
+finish

@@ -1,0 +1,111 @@
+#include "hexembed/brep/measure.hpp"
+
+#include "hexembed/brep/finalize.hpp"
+#include "hexembed/brep/primitives.hpp"
+#include "hexembed/brep/query.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace hexembed {
+namespace {
+
+/// Appends `b` to `a`. With `cavity`, b's surfaces become a cavity of volume 0 (inner kNone,
+/// outer 0); otherwise b's volumes are appended as new volumes. Finalizes the result.
+BRep append(BRep a, const BRep& b, bool cavity) {
+  const auto po = static_cast<Index>(a.points.size());
+  const Index vo = a.num_vertices(), so = a.num_surfaces(), volo = a.num_volumes();
+  a.points.insert(a.points.end(), b.points.begin(), b.points.end());
+  for (Vertex v : b.vertices) {
+    v.point += po;
+    a.vertices.push_back(v);
+  }
+  for (Curve c : b.curves) {
+    for (Index& p : c.points) p += po;
+    c.start += vo;
+    c.end += vo;
+    a.curves.push_back(c);
+  }
+  for (Surface s : b.surfaces) {
+    for (Triangle& t : s.triangles) {
+      for (Index& p : t) p += po;
+    }
+    if (cavity) {
+      s.inner = kNone;
+      s.outer = 0;
+    } else {
+      s.inner += volo;
+    }
+    a.surfaces.push_back(s);
+  }
+  if (cavity) {
+    for (SurfaceId s = 0; s < b.num_surfaces(); ++s) a.volumes[0].surfaces.push_back({so + s, true});
+  } else {
+    for (Volume v : b.volumes) {
+      for (SurfaceUse& u : v.surfaces) u.surface += so;
+      a.volumes.push_back(v);
+    }
+  }
+  finalize_brep(a, {.source = "append"});
+  return a;
+}
+
+TEST(Measure, Box) {
+  const BRep b = box_brep(Vec3(0, 0, 0), Vec3(1, 2, 3), 2);
+  const BRepQuery q(b);
+  const BRepStats st = measure_brep(b, q);
+  EXPECT_NEAR(st.diagonal, std::sqrt(14.0), 1e-12);
+  EXPECT_NEAR(st.total_volume, 6.0, 1e-12);
+  EXPECT_EQ(st.triangles, 6 * 2 * 2 * 2);
+  EXPECT_EQ(st.max_vertex_valence, 3);
+  EXPECT_EQ(st.max_valence_vertex, 0);
+  // The shortest curves (length 1, along x) tie with the thin wall across x: curves win the tie.
+  EXPECT_NEAR(st.smallest_feature.size, 1.0, 1e-12);
+  EXPECT_EQ(st.smallest_feature.kind, "short curve");
+  EXPECT_EQ(st.smallest_feature.a, (EntityRef{Dim::Curve, 0}));
+  EXPECT_NEAR(st.smallest_feature.where.x(), 0.5, 1e-12);
+  for (VertexId v = 0; v < b.num_vertices(); ++v) EXPECT_EQ(vertex_valence(b, v), 3);
+}
+
+TEST(Measure, ThinWallAroundCavity) {
+  const BRep b =
+      append(box_brep(Vec3(0, 0, 0), Vec3(3, 3, 3), 3), box_brep(Vec3(0.05, 0.1, 0.1), Vec3(2.8, 2.9, 2.9), 3), true);
+  const BRepQuery q(b);
+  const BRepStats st = measure_brep(b, q);
+  EXPECT_NEAR(st.total_volume, 27.0 - 2.75 * 2.8 * 2.8, 1e-12);
+  EXPECT_NEAR(st.smallest_feature.size, 0.05, 1e-12);
+  EXPECT_EQ(st.smallest_feature.kind, "thin wall");
+  // Between the outer face x = 0 (surface 0) and the cavity's face x = 0.05 (surface 6).
+  EXPECT_EQ(st.smallest_feature.a.dim, Dim::Surface);
+  EXPECT_EQ(std::min(st.smallest_feature.a.id, st.smallest_feature.b.id), 0);
+  EXPECT_EQ(std::max(st.smallest_feature.a.id, st.smallest_feature.b.id), 6);
+  EXPECT_NEAR(st.smallest_feature.where.x(), 0.025, 1e-12);
+}
+
+TEST(Measure, NarrowGapBetweenVolumes) {
+  const BRep b = append(box_brep(Vec3(0, 0, 0), Vec3(1, 1, 1), 2), box_brep(Vec3(1.02, 0, 0), Vec3(2, 1, 1), 2), false);
+  ASSERT_EQ(b.num_volumes(), 2);
+  const BRepQuery q(b);
+  const BRepStats st = measure_brep(b, q);
+  EXPECT_NEAR(st.smallest_feature.size, 0.02, 1e-12);
+  EXPECT_EQ(st.smallest_feature.kind, "narrow gap");
+  EXPECT_EQ(std::min(st.smallest_feature.a.id, st.smallest_feature.b.id), 1);  // x = 1 of box 0
+  EXPECT_EQ(std::max(st.smallest_feature.a.id, st.smallest_feature.b.id), 6);  // x = 1.02 of box 1
+}
+
+TEST(Measure, ValenceOfAssembly) {
+  const BRep b = two_box_brep();
+  const BRepQuery q(b);
+  const BRepStats st = measure_brep(b, q);
+  EXPECT_EQ(st.max_vertex_valence, 4);
+  EXPECT_EQ(b.vertex_point(st.max_valence_vertex).x(), 1.0);
+  for (VertexId v = 0; v < b.num_vertices(); ++v) {
+    EXPECT_EQ(vertex_valence(b, v), b.vertex_point(v).x() == 1.0 ? 4 : 3);
+  }
+  EXPECT_NEAR(st.total_volume, 2.0, 1e-12);
+  EXPECT_NEAR(st.smallest_feature.size, 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace hexembed

@@ -1,0 +1,98 @@
+// Curve chains (paper 4.2) on a box whose edges lie on grid lines: each chain is the straight run
+// of grid edges between its vertices' nodes, collision-free, with the vertex half-edges at its ends.
+#include "hexembed/brep/primitives.hpp"
+#include "hexembed/embed/curve_paths.hpp"
+#include "hexembed/embed/embed_vertices.hpp"
+#include "hexembed/embed/inout.hpp"
+#include "hexembed/embed/node_graph.hpp"
+#include "hexembed/embed/surfaces.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+using namespace hexembed;
+
+namespace {
+
+struct Staged {
+  BRep brep;
+  std::unique_ptr<BRepQuery> query;
+  Grid grid;
+  std::unique_ptr<Embedding> emb;
+  CurveEmbedding curves;
+  EmbedReport report;
+};
+
+std::unique_ptr<Staged> stage_box(const Vec3& lo, const Vec3& hi, double h, bool on_boundary) {
+  auto s = std::make_unique<Staged>();
+  s->brep = box_brep(lo, hi, 3);
+  s->query = std::make_unique<BRepQuery>(s->brep);
+  GridOptions go;
+  go.cell_size = h;
+  s->grid = make_grid(s->brep.points, {}, go);
+  s->emb = std::make_unique<Embedding>(s->grid);
+  VertexEmbedding ve;
+  EXPECT_TRUE(embed_vertices(s->brep, *s->query, *s->emb, {}, &ve).ok());
+  for (const VertexChoice& vc : ve.vertices)
+    for (int o = 0; o < 8; ++o) {
+      const GridIndex c = nodegraph::octant_grid_cell(s->grid, vc.coord, o);
+      if (c != kNoGrid && s->emb->cell_owner(c) == kNone) s->emb->set_cell_owner(c, kExcluded);
+    }
+  if (on_boundary) {
+    std::vector<VolumeId> cls;
+    classify_cells(*s->query, s->grid, cls);
+    EXPECT_TRUE(label_cells(*s->query, cls, *s->emb).ok());
+  }
+  CurvePathOptions co;
+  co.on_boundary = on_boundary;
+  s->report = embed_curve_paths(*s->query, *s->emb, s->curves, co);
+  return s;
+}
+
+}  // namespace
+
+TEST(CurvePaths, BoxEdgesOnGridLinesBecomeStraightChains) {
+  for (bool on_boundary : {false, true}) {
+    auto s = stage_box(Vec3(0, 0, 0), Vec3(2, 1.5, 1), 0.25, on_boundary);
+    ASSERT_TRUE(s->report.ok());
+    std::set<GridIndex> all_nodes;
+    for (CurveId c = 0; c < s->brep.num_curves(); ++c) {
+      const CurvePath& p = s->curves.paths[static_cast<std::size_t>(c)];
+      ASSERT_FALSE(p.empty());
+      const Curve& cv = s->brep.curves[static_cast<std::size_t>(c)];
+      const Vec3 a = s->brep.points[static_cast<std::size_t>(cv.points.front())];
+      const Vec3 b = s->brep.points[static_cast<std::size_t>(cv.points.back())];
+      // Straight: as many edges as cells along the curve, all along one axis, every node on the curve.
+      EXPECT_EQ(static_cast<double>(p.edges.size()), std::round((b - a).norm() / 0.25)) << "curve " << c;
+      for (GridIndex e : p.edges) EXPECT_EQ(Grid::axis_of(e), Grid::axis_of(p.edges.front()));
+      for (GridIndex n : p.nodes) {
+        EXPECT_LT(s->query->closest_on_curve(c, s->grid.node_position(n)).distance, 1e-9);
+        EXPECT_EQ(s->emb->edge_owner(p.edges.front()), c);
+      }
+      // Collision-free: interior nodes belong to this curve only.
+      for (std::size_t i = 1; i + 1 < p.nodes.size(); ++i) EXPECT_TRUE(all_nodes.insert(p.nodes[i]).second);
+      for (GridIndex e : p.edges) EXPECT_EQ(s->emb->edge_owner(e), c);
+    }
+  }
+}
+
+TEST(CurvePaths, BoxBetweenGridLinesStillGivesCollisionFreeChainsNearTheCurves) {
+  auto s = stage_box(Vec3(0.07, 0.11, 0.13), Vec3(2.03, 1.49, 1.02), 0.2, true);
+  ASSERT_TRUE(s->report.ok());
+  std::set<GridIndex> interior;
+  for (CurveId c = 0; c < s->brep.num_curves(); ++c) {
+    const CurvePath& p = s->curves.paths[static_cast<std::size_t>(c)];
+    ASSERT_FALSE(p.empty());
+    for (GridIndex n : p.nodes)
+      EXPECT_LT(s->query->closest_on_curve(c, s->grid.node_position(n)).distance, 1.75 * 0.2 + 1e-9);
+    for (std::size_t i = 1; i + 1 < p.nodes.size(); ++i) EXPECT_TRUE(interior.insert(p.nodes[i]).second);
+    for (std::size_t i = 0; i < p.edges.size(); ++i) {
+      const auto en = s->grid.edge_nodes(p.edges[i]);
+      EXPECT_TRUE((en[0] == p.nodes[i] && en[1] == p.nodes[i + 1]) || (en[1] == p.nodes[i] && en[0] == p.nodes[i + 1]));
+      int first = 0, count = 0;
+      EXPECT_TRUE(boundary_run(*s->emb, p.edges[i], 0, &first, &count)) << "chains follow the cells' boundary";
+    }
+  }
+}

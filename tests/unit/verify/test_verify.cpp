@@ -1,0 +1,305 @@
+// Tests of verify/verify.cpp: a structured box mesh with full ownership passes every check, and each
+// kind of corruption fails with the sentence that names it; figures (scaled Jacobian, volume, Euler
+// characteristics) agree with closed-form values; the B-Rep checks match the mesh to box_brep.
+
+#include "hexembed/verify/verify.hpp"
+
+#include "hexembed/brep/primitives.hpp"
+#include "hexembed/mesh/structured.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace hexembed {
+namespace {
+
+using ::testing::Contains;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+const Vec3 kLo(-1.0, 0.0, 2.0), kHi(2.0, 1.5, 3.0);
+
+HexMesh box(std::array<int, 3> n = {3, 3, 3}) { return structured_box_mesh(kLo, kHi, n); }
+
+std::string all_failures(const VerifyReport& r) {
+  std::string s;
+  for (const auto& f : r.failures) s += f + "\n";
+  return s;
+}
+
+/// Expects a failure containing `what`.
+void expect_failure(const VerifyReport& r, const std::string& what) {
+  EXPECT_FALSE(r.ok());
+  EXPECT_THAT(r.failures, Contains(HasSubstr(what))) << all_failures(r);
+}
+
+/// Index of the line of curve `c` with both nodes given (kNone when absent).
+Index line_of(const HexMesh& m, Index c, std::size_t k) {
+  std::size_t seen = 0;
+  for (std::size_t i = 0; i < m.lines.size(); ++i) {
+    if (m.line_curve[i] == c && seen++ == k) return static_cast<Index>(i);
+  }
+  return kNone;
+}
+
+template <class T>
+void erase_at(std::vector<T>& v, std::size_t i) {
+  v.erase(v.begin() + static_cast<std::ptrdiff_t>(i));
+}
+
+TEST(Verify, StructuredBoxPasses) {
+  for (std::array<int, 3> n : {std::array<int, 3>{1, 1, 1}, std::array<int, 3>{3, 3, 3}, std::array<int, 3>{4, 2, 5}}) {
+    const HexMesh m = box(n);
+    const VerifyReport r = verify_mesh(m);
+    EXPECT_TRUE(r.ok()) << all_failures(r);
+    EXPECT_EQ(r.figures.at("hexes"), n[0] * n[1] * n[2]);
+    EXPECT_EQ(r.figures.at("nodes"), (n[0] + 1) * (n[1] + 1) * (n[2] + 1));
+    // Rectangular hexes: scaled Jacobian 1 everywhere; the volume of the box; each face a disc.
+    EXPECT_NEAR(r.figures.at("min_scaled_jacobian"), 1.0, 1e-12);
+    EXPECT_NEAR(r.figures.at("mean_scaled_jacobian"), 1.0, 1e-12);
+    EXPECT_EQ(r.figures.at("inverted"), 0);
+    const Vec3 d = kHi - kLo;
+    EXPECT_NEAR(r.figures.at("volume"), d.x() * d.y() * d.z(), 1e-12);
+    EXPECT_EQ(r.surface_euler, std::vector<int>(6, 1));
+  }
+}
+
+TEST(Verify, ScaledJacobianOfAShearedHexIsTheClosedForm) {
+  // Shear x by s*z: at every corner the normalised determinant is 1 / sqrt(1 + s^2) or 1, at the
+  // centre too: the minimum is 1 / sqrt(1 + s^2).
+  HexMesh m = box({1, 1, 1});
+  const double s = 0.75;
+  for (Vec3& p : m.nodes) p.x() += s * (p.z() - kLo.z());
+  const VerifyReport r = verify_mesh(m);
+  EXPECT_TRUE(r.ok()) << all_failures(r);
+  EXPECT_NEAR(r.figures.at("min_scaled_jacobian"), 1.0 / std::sqrt(1.0 + s * s), 1e-12);
+}
+
+TEST(Verify, HexRemovedFromTheMiddleLeavesAFaceOnNoSurface) {
+  HexMesh m = box();
+  erase_at(m.hexes, 13);  // the centre cell of 3 x 3 x 3
+  erase_at(m.hex_volume, 13);
+  const VerifyReport r = verify_mesh(m);
+  expect_failure(r, "6 boundary/interface faces of the hex mesh belong to no surface");
+  expect_failure(r, "nodes classified on an entity they do not lie on");
+}
+
+TEST(Verify, QuadRemovedFromASurfaceFails) {
+  HexMesh m = box();
+  erase_at(m.quads, 4);  // the middle quad of surface 0 (3 x 3 quads)
+  erase_at(m.quad_surface, 4);
+  const VerifyReport r = verify_mesh(m);
+  expect_failure(r, "1 boundary/interface faces of the hex mesh belong to no surface");
+  expect_failure(r, "surface 0: 4 rim edges are not on curves that bound it");
+}
+
+TEST(Verify, TwoSurfacesMergedFail) {
+  // Surface 2 (y = lo)'s quads relabelled as surface 0 (x = lo): the merged patch's rim runs on
+  // curves that do not bound surface 0, and surface 2 is left without quads.
+  HexMesh m = box();
+  for (Index& s : m.quad_surface) s = s == 2 ? 0 : s;
+  const VerifyReport r = verify_mesh(m);
+  expect_failure(r, "surface 2: no quads");
+  expect_failure(r, "rim edges are not on curves that bound it");
+}
+
+TEST(Verify, FeatureEdgeOffACurveFails) {
+  // Curve 8 (along z at x = lo, y = lo, between surfaces 0 and 2) loses its lines: the edges where
+  // the two surfaces meet lie on no curve.
+  HexMesh m = box();
+  for (std::size_t i = m.lines.size(); i-- > 0;) {
+    if (m.line_curve[i] == 8) {
+      erase_at(m.lines, i);
+      erase_at(m.line_curve, i);
+    }
+  }
+  const VerifyReport r = verify_mesh(m);
+  expect_failure(r, "3 edges where different surfaces meet lie on no curve");
+  expect_failure(r, "curve 8: owns nodes but has no line elements");
+}
+
+TEST(Verify, CurveSplitInTwoFails) {
+  HexMesh m = box();
+  const Index l = line_of(m, 0, 1);  // the middle one of curve 0's three lines
+  ASSERT_NE(l, kNone);
+  erase_at(m.lines, static_cast<std::size_t>(l));
+  erase_at(m.line_curve, static_cast<std::size_t>(l));
+  const VerifyReport r = verify_mesh(m);
+  expect_failure(r, "curve 0: its edges form 2 pieces");
+  expect_failure(r, "curve 0: path ends");
+}
+
+TEST(Verify, VertexNodeMovedIntoACurveFails) {
+  HexMesh m = box();
+  const Index l = line_of(m, 0, 0);
+  m.vertex_node[0] = m.lines[static_cast<std::size_t>(l)][1];  // the first interior node of curve 0
+  const VerifyReport r = verify_mesh(m);
+  expect_failure(r, "curve 0: path ends");
+  expect_failure(r, "nodes classified on an entity they do not lie on");
+}
+
+TEST(Verify, DuplicatedNodeFails) {
+  HexMesh m = box();
+  // Hex 13 (the centre) uses a copy of its first corner: coincident nodes, and its faces no longer
+  // match their neighbours'.
+  const Index n = m.hexes[13][0];
+  m.nodes.push_back(m.nodes[static_cast<std::size_t>(n)]);
+  m.node_owner.push_back(m.node_owner[static_cast<std::size_t>(n)]);
+  m.hexes[13][0] = m.num_nodes() - 1;
+  const VerifyReport r = verify_mesh(m);
+  expect_failure(r, "1 coincident nodes");
+}
+
+TEST(Verify, InvertedHexIsReportedAndFailsAMinimum) {
+  HexMesh m = box();
+  auto& h = m.hexes[13];
+  h = {h[4], h[5], h[6], h[7], h[0], h[1], h[2], h[3]};  // top and bottom swapped: mirrored
+  VerifyReport r = verify_mesh(m);
+  EXPECT_TRUE(r.ok()) << all_failures(r);  // topology intact; quality is reported only by default
+  EXPECT_EQ(r.figures.at("inverted"), 1);
+  EXPECT_NEAR(r.figures.at("min_scaled_jacobian"), -1.0, 1e-12);
+  VerifyOptions o;
+  o.min_scaled_jacobian = 0.2;
+  r = verify_mesh(m, o);
+  expect_failure(r, "min scaled Jacobian -1.000 below 0.2");
+}
+
+TEST(Verify, MissingVolumeOrBrokenArraysAreFailuresNotCrashes) {
+  HexMesh m = box({1, 1, 1});
+  m.hexes[0][3] = 1000;
+  expect_failure(verify_mesh(m), "element corners refer to nodes that do not exist");
+  HexMesh empty;
+  expect_failure(verify_mesh(empty), "no volume entity");
+  HexMesh novol = box({1, 1, 1});
+  novol.hexes.clear();
+  novol.hex_volume.clear();
+  expect_failure(verify_mesh(novol), "volume 0: no hexahedra");
+}
+
+/// Lattices with interfaces and a cavity (numbered as lattice_brep).
+struct Lattice {
+  const char* name;
+  std::array<std::vector<double>, 3> planes;
+  std::vector<Index> labels;
+};
+std::vector<Lattice> lattices() {
+  std::vector<Index> cavity(27, 0);
+  cavity[13] = kNone;
+  return {{"two_boxes", {{{0, 1, 2}, {0, 1}, {0, 1}}}, {0, 1}},
+          {"eight_cubes", {{{0, 1, 2}, {0, 1, 2}, {0, 1, 2}}}, {0, 1, 2, 3, 4, 5, 6, 7}},
+          {"cavity", {{{0, 1, 2, 3}, {0, 1, 2, 3}, {0, 1, 2, 3}}}, cavity},
+          {"l_shape", {{{0, 1, 2}, {0, 1, 2}, {0, 1}}}, {0, 0, 0, kNone}}};
+}
+
+TEST(Verify, LatticesWithInterfacesAndCavitiesPass) {
+  for (const Lattice& l : lattices()) {
+    SCOPED_TRACE(l.name);
+    const HexMesh m = structured_lattice_mesh(l.planes, l.labels, {2, 2, 3});
+    const VerifyReport r = verify_mesh(m);
+    EXPECT_TRUE(r.ok()) << all_failures(r);
+    for (int e : r.surface_euler) EXPECT_EQ(e, 1);
+  }
+}
+
+TEST(Verify, InterfaceQuadMissingFails) {
+  HexMesh m = structured_lattice_mesh(lattices()[0].planes, lattices()[0].labels, {2, 2, 2});
+  // Surface 1 is the interface x = 1 between volumes 0 and 1.
+  ASSERT_EQ(m.topology.surface_volumes[1], (std::array<Index, 2>{0, 1}));
+  const auto it = std::find(m.quad_surface.begin(), m.quad_surface.end(), 1);
+  const auto q = static_cast<std::size_t>(it - m.quad_surface.begin());
+  erase_at(m.quads, q);
+  erase_at(m.quad_surface, q);
+  expect_failure(verify_mesh(m), "1 boundary/interface faces of the hex mesh belong to no surface");
+}
+
+TEST(Verify, InterfaceNodeOwnedByAVolumeFails) {
+  HexMesh m = structured_lattice_mesh(lattices()[0].planes, lattices()[0].labels, {2, 2, 2});
+  for (EntityRef& o : m.node_owner) {
+    if (o == EntityRef{Dim::Surface, 1}) o = {Dim::Volume, 0};
+  }
+  // Counted twice, as hexcheck counts it: off its surface, and a volume node on the boundary.
+  expect_failure(verify_mesh(m), "2 nodes classified on an entity they do not lie on");
+}
+
+// ----- against the B-Rep ---------------------------------------------------------------------------
+
+TEST(VerifyAgainstBRep, LatticesMatchLatticeBReps) {
+  for (const Lattice& l : lattices()) {
+    SCOPED_TRACE(l.name);
+    const BRep b = lattice_brep(l.planes, l.labels, 2);
+    const BRepQuery q(b);
+    const HexMesh m = structured_lattice_mesh(l.planes, l.labels, {3, 2, 2});
+    for (bool geometry : {true, false}) {
+      VerifyOptions o;
+      o.match_by_geometry = geometry;
+      o.max_distance_cells = 0.01;
+      const VerifyReport r = verify_against_brep(m, b, q, o);
+      EXPECT_TRUE(r.ok()) << (geometry ? "geometry: " : "identity: ") << all_failures(r);
+      EXPECT_NEAR(r.figures.at("volume_ratio"), 1.0, 1e-12);
+    }
+  }
+}
+
+TEST(VerifyAgainstBRep, BoxMatchesBoxBRep) {
+  const BRep b = box_brep(kLo, kHi, 2);
+  const BRepQuery q(b);
+  const HexMesh m = box({3, 4, 2});
+  for (bool geometry : {true, false}) {
+    VerifyOptions o;
+    o.match_by_geometry = geometry;
+    o.max_distance_cells = 0.01;  // a finished mesh: every node on its entity
+    const VerifyReport r = verify_against_brep(m, b, q, o);
+    EXPECT_TRUE(r.ok()) << (geometry ? "geometry: " : "identity: ") << all_failures(r);
+    EXPECT_LT(r.figures.at("max_surface_node_distance_cells"), 1e-9);
+    EXPECT_LT(r.figures.at("max_curve_node_distance_cells"), 1e-9);
+    EXPECT_LT(r.figures.at("max_vertex_distance_cells"), 1e-9);
+    EXPECT_NEAR(r.figures.at("volume_ratio"), 1.0, 1e-12);
+    EXPECT_EQ(r.figures.at("brep_curves"), 12);
+  }
+}
+
+TEST(VerifyAgainstBRep, ShiftedMeshDoesNotMatch) {
+  const BRep b = box_brep(kLo, kHi, 1);
+  const BRepQuery q(b);
+  HexMesh m = box({3, 3, 3});
+  for (Vec3& p : m.nodes) p.x() += 0.6;  // 0.6 cells along x
+  VerifyOptions o;
+  o.tolerance_cells = 0.5;
+  expect_failure(verify_against_brep(m, b, q, o), "surfaces: 6 in the mesh, 6 in the B-Rep, 4 of those matched within 0.5 cells");
+  o.match_by_geometry = false;
+  o.max_distance_cells = 0.1;
+  const VerifyReport r = verify_against_brep(m, b, q, o);
+  expect_failure(r, "a surface node lies 0.60 cells from its B-Rep surface");
+  expect_failure(r, "a B-Rep vertex lies 0.60 cells from its mesh vertex node");
+  EXPECT_THAT(r.failures, Not(Contains(HasSubstr("vertices:"))));  // 0.6 cells is within 1.5 * 0.5
+}
+
+TEST(VerifyAgainstBRep, CountsAndAdjacencyMustAgree) {
+  const BRep b = box_brep(kLo, kHi, 1);
+  const BRepQuery q(b);
+  HexMesh m = box({2, 2, 2});
+  // The mesh claims surface 0 is bounded by curve 0 instead of curve 4: its rim fails, and the
+  // bounding curves differ from the B-Rep surface's.
+  auto& sc = m.topology.surface_curves[0];
+  std::replace(sc.begin(), sc.end(), Index{4}, Index{0});
+  for (bool geometry : {true, false}) {
+    VerifyOptions o;
+    o.match_by_geometry = geometry;
+    expect_failure(verify_against_brep(m, b, q, o), "1 surfaces whose bounding curves differ from the B-Rep surface's");
+  }
+  const BRep two = two_box_brep(1);
+  const BRepQuery q2(two);
+  VerifyOptions o;
+  o.match_by_geometry = false;
+  const VerifyReport r = verify_against_brep(box({2, 2, 2}), two, q2, o);
+  expect_failure(r, "volumes: 1 in the mesh, 2 in the B-Rep");
+  expect_failure(r, "surfaces: 6 in the mesh, 11 in the B-Rep");
+}
+
+}  // namespace
+}  // namespace hexembed
