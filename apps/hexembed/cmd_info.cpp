@@ -55,6 +55,25 @@ int run_info(const InfoCommand& cmd, const CommonOptions& /*common*/) {
                            {"between", {entity_str(stats.smallest_feature.a), entity_str(stats.smallest_feature.b)}}};
   j["largest_vertex_valence"] = {{"valence", stats.max_vertex_valence}, {"vertex", stats.max_valence_vertex}};
   j["warnings"] = in.warnings;
+  // Predicted embedding problems (paper section 4.1: a grid node has 6 edges; section 4: cells should
+  // be smaller than the smallest feature).
+  std::vector<nlohmann::json> predicted;
+  for (VertexId v = 0; v < brep.num_vertices(); ++v) {
+    const Index k = vertex_valence(brep, v);
+    if (k > 6) {
+      const Vec3& p = brep.vertex_point(v);
+      predicted.push_back({{"entity", fmt::format("vertex {}", v)}, {"kind", "valence"},
+                           {"where", {p.x(), p.y(), p.z()}},
+                           {"reason", fmt::format("{} curves meet here; a Cartesian grid node has only 6 edges", k)}});
+    }
+  }
+  if (stats.smallest_feature.size > 0) {
+    predicted.push_back({{"entity", entity_str(stats.smallest_feature.a)}, {"kind", "resolution"},
+                         {"reason", fmt::format("the smallest feature ({}, {:.4g}) needs a cell size of at most {:.4g}",
+                                                stats.smallest_feature.kind, stats.smallest_feature.size,
+                                                0.5 * stats.smallest_feature.size)}});
+  }
+  j["predicted"] = predicted;
 
   if (cmd.json) {
     std::puts(j.dump(2).c_str());
@@ -94,6 +113,9 @@ int run_info(const InfoCommand& cmd, const CommonOptions& /*common*/) {
     out += "largest valence   - (no vertices)\n";
   }
   for (const auto& w : in.warnings) out += fmt::format("warning           {}\n", w);
+  for (const auto& p : predicted) {
+    out += fmt::format("predicted         {}: {}\n", p["entity"].get<std::string>(), p["reason"].get<std::string>());
+  }
   std::fputs(out.c_str(), stdout);
   return 0;
 }

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <new>
@@ -19,6 +20,19 @@ namespace {
 
 using namespace hexembed;
 using namespace hexembed::cli;
+
+/// Accepts a finite number > 0 ("must be a positive number" otherwise).
+const CLI::Validator kPositive(
+    [](std::string& input) -> std::string {
+      try {
+        std::size_t used = 0;
+        const double v = std::stod(input, &used);
+        if (used == input.size() && std::isfinite(v) && v > 0) return {};
+      } catch (const std::exception&) {
+      }
+      return "must be a positive number, not '" + input + "'";
+    },
+    "POSITIVE");
 
 int error_line(const std::string& what, int code) {
   std::fputs(fmt::format("hexembed: error: {}\n", what).c_str(), stderr);
@@ -47,7 +61,7 @@ int main(int argc, char** argv) {
   m->add_option("input", mesh.input, "The model file")->required();
   m->add_option("-o,--output", mesh.outputs, "Output mesh, format by extension (.msh, .vtu); may repeat")->required();
   auto* cs = m->add_option("--cell-size", mesh.cell_size, "Cell edge length in model units")
-                 ->check(CLI::PositiveNumber);
+                 ->check(kPositive);
   auto* cn = m->add_option("--cells", mesh.cells, "Cells along the longest side of the model's box")
                  ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000}));
   cs->excludes(cn);
@@ -65,7 +79,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 180.0))
       ->capture_default_str();
   m->add_option("--deflection", mesh.deflection, "CAD tessellation chordal deflection (model units; default: cell/10)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   m->add_option("--cell-budget", mesh.cell_budget, "Most cells the automatic resolution may choose")
       ->check(CLI::Range(std::int64_t{1000}, std::int64_t{2'000'000'000}))
       ->capture_default_str();

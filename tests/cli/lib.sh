@@ -25,7 +25,7 @@ expect_error() {
   if [ "$rc" -ne 2 ]; then fail "$name: exit code $rc, expected 2 ($(head -c 300 "$WORK/stderr"))"; return; fi
   if [ "$lines" -ne 1 ]; then fail "$name: $lines lines on stderr, expected one: $(head -c 300 "$WORK/stderr")"; return; fi
   if ! grep -q "^hexembed: error: " "$WORK/stderr"; then fail "$name: stderr is not an error line: $(cat "$WORK/stderr")"; return; fi
-  if [ -n "$must_name" ] && ! grep -qF "$must_name" "$WORK/stderr"; then
+  if [ -n "$must_name" ] && ! grep -qF -- "$must_name" "$WORK/stderr"; then
     fail "$name: the error does not name $must_name: $(cat "$WORK/stderr")"; return
   fi
   if [ -s "$WORK/stdout" ]; then fail "$name: wrote to stdout"; return; fi

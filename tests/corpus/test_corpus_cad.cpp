@@ -112,7 +112,7 @@ TEST(CorpusCad, CountsMatchTheGmshOracle) {
   ASSERT_FALSE(files.empty());
 
   const auto oracle = run_oracle(files);
-  std::printf("\n%-36s %-18s %-18s %8s  %s\n", "model", "ours V/C/S/B", "gmsh V/C/S/B", "ms", "note");
+  std::printf("\n%-40s %-18s %-18s %8s  %s\n", "model", "ours V/C/S/B", "gmsh V/C/S/B", "ms", "note");
   for (const fs::path& file : files) {
     SCOPED_TRACE(file.string());
     const std::string name = file.parent_path().filename().string() + "/" + file.filename().string();
@@ -126,7 +126,7 @@ TEST(CorpusCad, CountsMatchTheGmshOracle) {
       b = import_cad(file);
     } catch (const std::exception& e) {
       ADD_FAILURE() << "import failed: " << e.what();
-      std::printf("%-36s %-18s %ld/%ld/%ld/%ld  import failed\n", name.c_str(), "-", o.points, o.curves, o.surfaces,
+      std::printf("%-40s %-18s %ld/%ld/%ld/%ld  import failed\n", name.c_str(), "-", o.points, o.curves, o.surfaces,
                   o.volumes);
       continue;
     }
@@ -138,7 +138,7 @@ TEST(CorpusCad, CountsMatchTheGmshOracle) {
     std::string note;
     if (o.flagged > 0)
       note = std::to_string(o.flagged) + " kernel-degenerate edge(s) longer than hexcheck's 1e-9*diag (not curves here)";
-    std::printf("%-36s %-18s %-18s %8.0f  %s\n", name.c_str(), ours.c_str(), theirs.c_str(), ms, note.c_str());
+    std::printf("%-40s %-18s %-18s %8.0f  %s\n", name.c_str(), ours.c_str(), theirs.c_str(), ms, note.c_str());
     EXPECT_EQ(b.num_vertices(), o.points);
     EXPECT_EQ(b.num_curves(), o.curves - o.flagged);
     EXPECT_EQ(b.num_surfaces(), o.surfaces);

@@ -24,6 +24,7 @@ struct Verdict {
   bool embedded = false;  ///< every stage captured every entity (embed only)
   bool ours = false;      ///< hexembed's verifier
   int hexcheck = -1;      ///< exit code of hexcheck.py, -1 when not run
+  int check_file = -1;    ///< hexembed's verifier on the MSH file read back (as `hexembed check --cad`)
   Index hexes = 0;
   std::string finding;
 };
@@ -59,6 +60,8 @@ Verdict run(const fs::path& model, const std::string& method, std::int64_t cells
     write_msh(mesh, out);
     v.hexcheck = test::run_command("/usr/bin/python3 " + test::hexcheck_path().string() + " " + out.string() +
                                    " --cad " + model.string() + " >/dev/null");
+    const HexMesh back = read_msh(out);
+    v.check_file = verify_against_brep(back, brep, query, vo).ok() ? 0 : 1;
   }
   return v;
 }
@@ -77,6 +80,8 @@ TEST_P(PaperSideBySide, EmbeddingPassesWhereBaselinesMayNot) {
     std::printf("%-10s %4d %-16s hexes %7d  ours %-4s  hexcheck %-4s  %s\n", name.c_str(), cells, method.c_str(),
                 v.hexes, v.ours ? "PASS" : "FAIL", v.hexcheck < 0 ? "-" : (v.hexcheck == 0 ? "PASS" : "FAIL"),
                 v.finding.substr(0, 80).c_str());
+    // `hexembed check` and hexcheck.py agree on pass/fail, baselines included.
+    if (v.hexcheck >= 0) EXPECT_EQ(v.check_file == 0, v.hexcheck == 0) << name << " " << method << " at " << cells;
     if (method == "embed") {
       EXPECT_TRUE(v.embedded) << name << " at " << cells << ": " << v.finding;
       EXPECT_TRUE(v.ours) << name << " at " << cells << ": " << v.finding;

@@ -21,6 +21,8 @@
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <IFSelect_ReturnStatus.hxx>
+#include <Interface_Static.hxx>
+#include <STEPControl_Controller.hxx>
 #include <STEPControl_Writer.hxx>
 #include <ShapeFix_Solid.hxx>
 #include <Standard_Failure.hxx>
@@ -38,6 +40,7 @@
 
 #include <array>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -174,6 +177,9 @@ void write_generated_step(const std::string& name, const std::filesystem::path& 
   file.close_stream();
   try {
     std::lock_guard<std::mutex> lock(occt::exchange_mutex());
+    STEPControl_Controller::Init();  // registers the parameters, read when the writer is made
+    Interface_Static::SetCVal("xstep.cascade.unit", "MM");
+    Interface_Static::SetCVal("write.step.unit", "MM");
     STEPControl_Writer writer;
     if (writer.Transfer(shape, STEPControl_AsIs) != IFSelect_RetDone)
       throw InvalidInput(path.string() + ": OpenCASCADE could not translate model '" + name + "' to STEP");

@@ -13,14 +13,18 @@
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <IFSelect_ReturnStatus.hxx>
+#include <IGESControl_Controller.hxx>
 #include <IGESControl_Reader.hxx>
 #include <IGESData_GlobalSection.hxx>
 #include <IGESData_IGESModel.hxx>
 #include <Bnd_Box.hxx>
 #include <Interface_Check.hxx>
 #include <Interface_CheckIterator.hxx>
+#include <Interface_EntityIterator.hxx>
+#include <Interface_Graph.hxx>
 #include <Interface_InterfaceModel.hxx>
 #include <Interface_Static.hxx>
+#include <STEPCAFControl_Controller.hxx>
 #include <STEPCAFControl_Reader.hxx>
 #include <STEPControl_Reader.hxx>
 #include <ShapeFix_Solid.hxx>
@@ -52,6 +56,7 @@
 #include <streambuf>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 namespace hexembed {
@@ -131,10 +136,85 @@ void set_unit_from_file(ImportInfo& info, const std::string& file_unit) {
   if (!u.empty() && u != "mm") info.warnings.push_back("file length unit '" + file_unit + "' converted to mm");
 }
 
+/// An entity on a cycle of "#n = ...(#k...)" references in the STEP text (0: none), `ids` the sorted
+/// defined entity numbers. OpenCASCADE's load check already recurses without end on one (an
+/// ORIENTED_EDGE referring to itself) inside ReadFile, so this runs on the text first. Strings and
+/// comments are skipped here, as the lexer delimits them: a name like 'Bolt #3' is no reference.
+std::uint64_t text_reference_cycle(const std::string& text, const std::vector<std::uint64_t>& ids) {
+  const std::size_t n = text.size();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;  // (from, to) as indices into ids
+  auto index_of = [&](std::uint64_t id) -> std::int64_t {
+    const auto it = std::lower_bound(ids.begin(), ids.end(), id);
+    return it != ids.end() && *it == id ? it - ids.begin() : -1;
+  };
+  std::int64_t current = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    if (c == '\'') {
+      // As OpenCASCADE's lexer (step.lex): a string ends at a quote followed by blanks, CR or LF
+      // and then ')' or ','; any other quote belongs to the string.
+      for (++i; i < n; ++i) {
+        if (text[i] != '\'') continue;
+        std::size_t k = i + 1;
+        while (k < n && (text[k] == ' ' || text[k] == '\n' || text[k] == '\r')) ++k;
+        if (k < n && (text[k] == ')' || text[k] == ',')) break;
+      }
+    } else if (c == '/' && i + 1 < n && text[i + 1] == '*') {
+      const std::size_t end = text.find("*/", i + 2);
+      i = end == std::string::npos ? n : end + 1;
+    } else if (c == '#' && i + 1 < n && std::isdigit(static_cast<unsigned char>(text[i + 1]))) {
+      std::size_t j = i + 1;
+      std::uint64_t id = 0;
+      for (; j < n && std::isdigit(static_cast<unsigned char>(text[j])) && id < (1ull << 40); ++j)
+        id = id * 10 + static_cast<std::uint64_t>(text[j] - '0');
+      std::size_t k = j;
+      while (k < n && (text[k] == ' ' || text[k] == '\t')) ++k;  // step.lex: #[0-9]+/[ \t]*=
+      const std::int64_t idx = index_of(id);
+      if (k < n && text[k] == '=') {
+        current = idx;
+      } else if (current >= 0 && idx >= 0) {
+        edges.emplace_back(static_cast<std::uint32_t>(current), static_cast<std::uint32_t>(idx));
+      }
+      i = j - 1;
+    }
+  }
+  // Adjacency in CSR form, then an iterative depth-first search with three colours.
+  const std::size_t m = ids.size();
+  std::vector<std::uint32_t> start(m + 1, 0), adj(edges.size());
+  for (const auto& e : edges) ++start[e.first + 1];
+  for (std::size_t v = 0; v < m; ++v) start[v + 1] += start[v];
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (const auto& e : edges) adj[fill[e.first]++] = e.second;
+  }
+  std::vector<char> colour(m, 0);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> stack;  // (vertex, next edge)
+  for (std::uint32_t root = 0; root < m; ++root) {
+    if (colour[root] != 0) continue;
+    colour[root] = 1;
+    stack.emplace_back(root, start[root]);
+    while (!stack.empty()) {
+      auto& [v, next] = stack.back();
+      if (next == start[v + 1]) {
+        colour[v] = 2;
+        stack.pop_back();
+        continue;
+      }
+      const std::uint32_t w = adj[next++];
+      if (colour[w] == 1) return ids[w];
+      if (colour[w] == 0) {
+        colour[w] = 1;
+        stack.emplace_back(w, start[w]);
+      }
+    }
+  }
+  return 0;
+}
+
 /// Checks of the STEP text that OpenCASCADE's parser does not survive (it reads uninitialised memory
 /// and may loop forever on an entity number defined twice) or does not report (a truncated file):
 /// the END-ISO-10303-21 terminator at the end, every entity instance "#n =" defined once with n in
-/// the 32-bit range. Strings and comments are deliberately not skipped: in a garbled file a stray
+/// the 32-bit range, no reference cycle. For the numbers, strings and comments are deliberately not skipped: in a garbled file a stray
 /// quote would hide the rest from the check, and "#n =" inside a real string is unheard of.
 void check_step_text(const fs::path& path, const std::string& source) {
   std::ifstream in(path, std::ios::binary);
@@ -164,6 +244,8 @@ void check_step_text(const fs::path& path, const std::string& source) {
   std::sort(ids.begin(), ids.end());
   const auto dup = std::adjacent_find(ids.begin(), ids.end());
   if (dup != ids.end()) fail(source, "garbled STEP file: entity #" + std::to_string(*dup) + " is defined twice");
+  if (const std::uint64_t c = text_reference_cycle(text, ids); c != 0)
+    fail(source, "garbled STEP file: entity #" + std::to_string(c) + " refers to itself (a reference cycle)");
 }
 
 /// Walks the XCAF label tree: every simple shape placed with its accumulated location goes into
@@ -221,18 +303,63 @@ std::string damaged_shape_entity(STEPControl_Reader& reader) {
   return {};
 }
 
+/// The label ("#12") of an entity on a reference cycle of the STEP instance graph, or "". Real
+/// files have none; OpenCASCADE's graph queries (XCAF's sub-shape name expansion) recurse on a
+/// cycle until the stack overflows. Iterative depth-first search over the entities' references.
+std::string reference_cycle(STEPControl_Reader& reader) {
+  if (reader.WS().IsNull() || reader.Model().IsNull()) return {};
+  const Interface_Graph& graph = reader.WS()->Graph();
+  const int n = graph.Size();
+  std::vector<char> state(static_cast<std::size_t>(n) + 1, 0);  // 0 new, 1 on the stack, 2 done
+  std::vector<std::pair<int, std::vector<int>>> stack;
+  auto refs = [&](int e) {
+    std::vector<int> out;
+    for (Interface_EntityIterator it = graph.Shareds(graph.Entity(e)); it.More(); it.Next()) {
+      const int k = graph.EntityNumber(it.Value());
+      if (k > 0) out.push_back(k);
+    }
+    return out;
+  };
+  for (int root = 1; root <= n; ++root) {
+    if (state[static_cast<std::size_t>(root)] != 0) continue;
+    state[static_cast<std::size_t>(root)] = 1;
+    stack.emplace_back(root, refs(root));
+    while (!stack.empty()) {
+      auto& [e, next] = stack.back();
+      if (next.empty()) {
+        state[static_cast<std::size_t>(e)] = 2;
+        stack.pop_back();
+        continue;
+      }
+      const int k = next.back();
+      next.pop_back();
+      if (state[static_cast<std::size_t>(k)] == 1) {
+        const Handle(TCollection_HAsciiString) label = reader.Model()->StringLabel(graph.Entity(k));
+        return label.IsNull() ? std::string("an entity") : std::string(label->ToCString());
+      }
+      if (state[static_cast<std::size_t>(k)] == 0) {
+        state[static_cast<std::size_t>(k)] = 1;
+        stack.emplace_back(k, refs(k));
+      }
+    }
+  }
+  return {};
+}
+
 bool has_solid(const TopoDS_Shape& s) { return !s.IsNull() && TopExp_Explorer(s, TopAbs_SOLID).More(); }
 
 /// STEP through XCAF (names), falling back to the plain reader when XCAF yields no solid.
 void read_step(const fs::path& path, occt::ShapeInput& in) {
   const std::string& source = in.info.source;
   check_step_text(path, source);
-  Interface_Static::SetIVal("read.stepcaf.subshapes.name", 1);
   std::string unit;
   {
     Handle(XCAFApp_Application) app = XCAFApp_Application::GetApplication();
     Handle(TDocStd_Document) doc;
     app->NewDocument("MDTV-XCAF", doc);
+    STEPCAFControl_Controller::Init();  // registers the parameters, which the reader reads when made
+    Interface_Static::SetIVal("read.stepcaf.subshapes.name", 1);
+    Interface_Static::SetCVal("xstep.cascade.unit", "MM");
     STEPCAFControl_Reader reader;
     reader.SetNameMode(true);
     reader.SetColorMode(false);
@@ -261,6 +388,11 @@ void read_step(const fs::path& path, occt::ShapeInput& in) {
     if (!damaged.empty()) {
       app->Close(doc);
       fail(source, "garbled STEP file: " + damaged);
+    }
+    const std::string cycle = reference_cycle(reader.ChangeReader());
+    if (!cycle.empty()) {
+      app->Close(doc);
+      fail(source, "garbled STEP file: entity " + cycle + " refers to itself (a reference cycle)");
     }
     TColStd_SequenceOfAsciiString lengths, angles, solid_angles;
     reader.ChangeReader().FileUnits(lengths, angles, solid_angles);
@@ -294,6 +426,8 @@ void read_step(const fs::path& path, occt::ShapeInput& in) {
 /// IGES; a set of trimmed surfaces without a solid is sewn and closed into solids.
 void read_iges(const fs::path& path, occt::ShapeInput& in) {
   const std::string& source = in.info.source;
+  IGESControl_Controller::Init();
+  Interface_Static::SetCVal("xstep.cascade.unit", "MM");
   IGESControl_Reader reader;
   if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone) fail(source, "not a readable IGES file");
   std::string unit;

@@ -1,3 +1,7 @@
+/// @file occt_brep.cpp
+/// The shared OpenCASCADE shape -> faceted B-Rep path (see occt_brep.hpp): imprinting, tessellation,
+/// the watertight point pool (kernel vertices, edge polylines shared by their faces, seams merged,
+/// poles and apexes collapsed), orientation per solid use, and finalize.
 #include "hexembed/cad/occt_brep.hpp"
 
 #include "hexembed/brep/finalize.hpp"
@@ -74,6 +78,9 @@ std::vector<TopoDS_Shape> collect_solids(const TopoDS_Shape& shape, ImportInfo& 
 /// Step 2: imprint and glue touching solids so that a shared face is one TopoDS_Face used by both.
 /// Replaces `solids` by their images (same order) and carries the names over. Overlapping solids
 /// (a piece of the result that belongs to two inputs, or an input split in several pieces) throw.
+/// The full general fuse is used (no BOPAlgo_GlueShift/GlueFull): the glue options skip the
+/// face/face intersections, so interpenetrating solids would pass unnoticed (each would need a
+/// pairwise BRepAlgoAPI_Common, dearer than the fuse). What gmsh's fragment does, too.
 void imprint_solids(std::vector<TopoDS_Shape>& solids, ShapeNames& names, double fuzzy, const std::string& source) {
   BOPAlgo_Builder builder;
   for (const TopoDS_Shape& s : solids) builder.AddArgument(s);

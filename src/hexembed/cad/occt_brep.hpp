@@ -65,9 +65,12 @@ void catch_signals(const std::function<void()>& body);
 
 /// Converts the solids of `input.shape` into a finalized faceted B-Rep (model units as in the shape).
 ///
-/// - More than one solid: imprinted and glued with `BOPAlgo_Builder` (fuzzy value
+/// - More than one solid: imprinted with `BOPAlgo_Builder` (general fuse, fuzzy value
 ///   `options.fuzzy` times the bounding-box diagonal) so that a face shared by two solids is one
-///   surface with both volumes on its sides; overlapping solids are rejected.
+///   surface with both volumes on its sides; overlapping solids (also one inside another) are
+///   rejected, naming both.
+/// - A solid whose faces enclose a negative volume (inside out) is reversed, with a warning.
+/// - Seams are edges used twice by one face; degenerate edges are BRep_Tool::Degenerated ones.
 /// - Tessellated with `BRepMesh_IncrementalMesh`, chordal deflection `options.deflection`, else
 ///   `options.cell_size / 10`, else 1e-3 of the diagonal; angular deflection
 ///   `options.angular_deflection`.

@@ -20,7 +20,9 @@
 #include <IGESControl_Controller.hxx>
 #include <IGESControl_Writer.hxx>
 #include <Interface_Static.hxx>
+#include <STEPCAFControl_Controller.hxx>
 #include <STEPCAFControl_Writer.hxx>
+#include <STEPControl_Controller.hxx>
 #include <STEPControl_Writer.hxx>
 #include <Standard_Version.hxx>
 #include <TDF_Label.hxx>
@@ -66,7 +68,8 @@ std::string read_bytes(const fs::path& p) {
 
 /// Writes an XCAF document as STEP with product and sub-shape (face) names.
 void write_xcaf_step(const Handle(TDocStd_Document)& doc, const fs::path& path) {
-  Interface_Static::SetIVal("write.stepcaf.subshapes.name", 1);
+  STEPCAFControl_Controller::Init();  // registers the parameter, read when the writer is made
+  ASSERT_TRUE(Interface_Static::SetIVal("write.stepcaf.subshapes.name", 1));
   STEPCAFControl_Writer writer;
   writer.SetNameMode(true);
   ASSERT_TRUE(writer.Transfer(doc, STEPControl_AsIs));
@@ -170,6 +173,43 @@ TEST(ImportCad, AssemblyInstancesArePlacedImprintedAndNamed) {
   EXPECT_NEAR(test::shell_volume(b, 1), 1.0, 1e-9);
 }
 
+TEST(ImportCad, SeparateInstancesShareTheirTessellationButNotTheirPoints) {
+  // Two instances of one part far apart: untouched by imprinting, so both use the same kernel
+  // faces (one triangulation) under different locations.
+  const fs::path dir = test::temp_dir("import_instances");
+  Handle(TDocStd_Document) doc = new_doc();
+  Handle(XCAFDoc_ShapeTool) tool = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
+  const TDF_Label assembly = tool->NewShape();
+  const TDF_Label cyl = tool->AddShape(BRepPrimAPI_MakeCylinder(1.0, 2.0).Shape(), Standard_False);
+  gp_Trsf far;
+  far.SetTranslation(gp_Vec(5, 0, 0));
+  tool->AddComponent(assembly, cyl, TopLoc_Location());
+  tool->AddComponent(assembly, cyl, TopLoc_Location(far));
+  tool->UpdateAssemblies();
+  write_xcaf_step(doc, dir / "two.step");
+  XCAFApp_Application::GetApplication()->Close(doc);
+
+  const BRep b = import_cad(dir / "two.step");
+  ASSERT_EQ(b.num_volumes(), 2);
+  EXPECT_EQ(b.num_vertices(), 4);
+  EXPECT_EQ(b.num_curves(), 4);
+  EXPECT_EQ(b.num_surfaces(), 6);
+  test::expect_watertight(b, "two.step");
+  const double v0 = test::shell_volume(b, 0), v1 = test::shell_volume(b, 1);
+  EXPECT_NEAR(v0, v1, 1e-9);
+  EXPECT_GT(v0, 6.0);
+  // The second copy is the first one moved by 5 along x.
+  std::set<std::array<long, 3>> a, c;
+  auto key = [](const Vec3& p) { return std::array<long, 3>{std::lround(p.x() * 1e6), std::lround(p.y() * 1e6), std::lround(p.z() * 1e6)}; };
+  for (const SurfaceUse& su : b.volumes[0].surfaces)
+    for (const Triangle& t : b.surfaces[static_cast<std::size_t>(su.surface)].triangles)
+      for (Index p : t) a.insert(key(b.points[static_cast<std::size_t>(p)]));
+  for (const SurfaceUse& su : b.volumes[1].surfaces)
+    for (const Triangle& t : b.surfaces[static_cast<std::size_t>(su.surface)].triangles)
+      for (Index p : t) c.insert(key(b.points[static_cast<std::size_t>(p)] - Vec3(5, 0, 0)));
+  EXPECT_EQ(a, c);
+}
+
 TEST(ImportCad, OverlappingSolidsAreRejectedNamingBoth) {
   const fs::path dir = test::temp_dir("import_overlap");
   Handle(TDocStd_Document) doc = new_doc();
@@ -201,7 +241,7 @@ TEST(ImportCad, OverlappingSolidsAreRejectedNamingBoth) {
 TEST(ImportCad, IgesSurfacesAreSewnIntoASolid) {
   const fs::path dir = test::temp_dir("import_iges");
   IGESControl_Controller::Init();
-  Interface_Static::SetIVal("write.iges.brep.mode", 0);  // trimmed surfaces, no solid entity
+  ASSERT_TRUE(Interface_Static::SetIVal("write.iges.brep.mode", 0));  // trimmed surfaces, no solid entity
   IGESControl_Writer writer("MM", 0);
   ASSERT_TRUE(writer.AddShape(BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), gp_Pnt(4, 2, 1)).Shape()));
   writer.ComputeModel();
@@ -255,7 +295,8 @@ TEST(ImportCad, InsideOutSolidIsReversed) {
 
 TEST(ImportCad, InchFileIsConvertedToMillimetres) {
   const fs::path dir = test::temp_dir("import_inch");
-  Interface_Static::SetCVal("write.step.unit", "INCH");
+  STEPControl_Controller::Init();
+  ASSERT_TRUE(Interface_Static::SetCVal("write.step.unit", "INCH"));
   STEPControl_Writer writer;
   writer.Transfer(BRepPrimAPI_MakeBox(25.4, 50.8, 25.4).Shape(), STEPControl_AsIs);
   ASSERT_EQ(writer.Write((dir / "inch.step").string().c_str()), IFSelect_RetDone);
@@ -341,20 +382,49 @@ TEST(ImportCad, BadInputThrowsNamingTheFile) {
   // Looks like STEP at both ends, nonsense in between.
   write_bytes(dir / "garbled_body.step",
               "ISO-10303-21;\nHEADER;\n" + garbage.substr(0, 2000) + "\nENDSEC;\nEND-ISO-10303-21;\n");
+  // An entity defined twice (OpenCASCADE's parser would read uninitialised memory), a face bound
+  // whose type name is damaged (the solid would silently lose a face), a reference cycle.
+  {
+    const std::size_t at = good.find("\n#10 =");
+    const std::size_t end = good.find('\n', at + 1);
+    ASSERT_NE(at, std::string::npos);
+    write_bytes(dir / "duplicate.step", good.substr(0, end) + good.substr(at, end - at) + good.substr(end));
+    std::string damaged = good;
+    const std::size_t fb = damaged.find("FACE_BOUND(");
+    ASSERT_NE(fb, std::string::npos);
+    damaged[fb] = '2';
+    write_bytes(dir / "damaged.step", damaged);
+    std::string cyclic = good;
+    const std::size_t v = cyclic.find("= VECTOR('',#");
+    ASSERT_NE(v, std::string::npos);
+    const std::size_t id = cyclic.rfind("\n#", v) + 1;
+    const std::string self = cyclic.substr(id, cyclic.find(' ', id) - id);  // "#123"
+    const std::size_t ref = v + std::string("= VECTOR('',").size();
+    cyclic.replace(ref, cyclic.find(',', ref) - ref, self);
+    write_bytes(dir / "cyclic.step", cyclic);
+  }
   write_bytes(dir / "garbled.igs", garbage);
   write_bytes(dir / "garbled.brep", garbage);
   write_bytes(dir / "model.xyz", good);
 
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
-  for (const char* name : {"empty.step", "truncated.step", "garbled.step", "garbled_body.step", "garbled.igs",
-                           "garbled.brep", "model.xyz"}) {
+  for (const char* name : {"empty.step", "truncated.step", "garbled.step", "garbled_body.step", "duplicate.step",
+                           "damaged.step", "cyclic.step", "garbled.igs", "garbled.brep", "model.xyz"}) {
     SCOPED_TRACE(name);
     expect_error_naming<InvalidInput>(dir / name, [&] { import_cad(dir / name); });
   }
+  for (const char* name : {"duplicate.step", "damaged.step", "cyclic.step"}) {
+    try {
+      import_cad(dir / name);
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("garbled STEP"), std::string::npos) << e.what();
+    }
+  }
   expect_error_naming<IOError>(dir / "missing.step", [&] { import_cad(dir / "missing.step"); });
   expect_error_naming<IOError>(dir, [&] { import_cad(dir); });
-  import_cad(dir / "good.step");
+  // The readers' state survives the failures: the good file still imports.
+  EXPECT_EQ(import_cad(dir / "good.step").num_volumes(), 1);
   const std::string out = testing::internal::GetCapturedStdout();
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_TRUE(out.empty()) << "printed on stdout: " << out.substr(0, 500);
