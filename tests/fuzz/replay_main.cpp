@@ -21,6 +21,11 @@ int main(int argc, char** argv) {
   }
   const int mutations = argc > 2 ? std::atoi(argv[2]) : 200;
   std::vector<std::filesystem::path> seeds;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(argv[1], ec)) {
+    std::fprintf(stderr, "%s: seed folder %s does not exist\n", argv[0], argv[1]);
+    return 1;
+  }
   for (const auto& e : std::filesystem::directory_iterator(argv[1]))
     if (e.is_regular_file()) seeds.push_back(e.path());
   std::sort(seeds.begin(), seeds.end());
