@@ -171,13 +171,7 @@ EmbedReport embed_curve_cells(const BRepQuery& query, const CurveEmbedding& curv
   auto fail = [&](CurveId c, GridIndex e, const std::string& kind, const std::string& reason) {
     if (failed[static_cast<std::size_t>(c)]) return;
     failed[static_cast<std::size_t>(c)] = true;
-    EntityDiagnostic d;
-    d.entity = {Dim::Curve, c};
-    d.kind = kind;
-    d.where = tf.to_model(grid.edge_midpoint(e));
-    d.reason = reason;
-    d.suggested_cell_size = 0.5 * grid.spacing();
-    report.failures.push_back(d);
+    report.fail(grid, {Dim::Curve, c}, kind, grid.edge_midpoint(e), reason);
   };
   for (CurveId c = 0; c < brep.num_curves(); ++c) {
     const CurvePath& path = curves.paths[static_cast<std::size_t>(c)];
@@ -312,13 +306,7 @@ EmbedReport claim_curve_faces(const BRepQuery& query, const CurveEmbedding& curv
     const Surface& s0 = brep.surfaces[static_cast<std::size_t>(surfs[0])];
     const VolumeId v = s0.inner != kNone ? s0.inner : s0.outer;
     auto fail = [&](GridIndex e, const std::string& kind, const std::string& reason) {
-      EntityDiagnostic d;
-      d.entity = {Dim::Curve, c};
-      d.kind = kind;
-      d.where = tf.to_model(grid.edge_midpoint(e));
-      d.reason = reason;
-      d.suggested_cell_size = 0.5 * grid.spacing();
-      report.failures.push_back(d);
+      report.fail(grid, {Dim::Curve, c}, kind, grid.edge_midpoint(e), reason);
     };
     // Step 1: every chain edge must be a manifold boundary edge of v.
     std::vector<std::array<GridIndex, 2>> faces(path.edges.size());

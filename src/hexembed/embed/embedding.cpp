@@ -12,6 +12,16 @@ Embedding::Embedding(const Grid& grid) : grid_(grid) {
   cell_owner_.assign(static_cast<std::size_t>(n), kNone);
 }
 
+void EmbedReport::fail(const Grid& grid, EntityRef entity, std::string kind, const Vec3& where_grid, std::string reason) {
+  EntityDiagnostic d;
+  d.entity = entity;
+  d.kind = std::move(kind);
+  d.where = grid.transform().to_model(where_grid);
+  d.reason = std::move(reason);
+  d.suggested_cell_size = 0.5 * grid.spacing();
+  failures.push_back(std::move(d));
+}
+
 GridIndex Embedding::count_owned_cells() const {
   return static_cast<GridIndex>(std::count_if(cell_owner_.begin(), cell_owner_.end(), [](VolumeId v) { return v >= 0; }));
 }

@@ -101,6 +101,10 @@ struct EmbedReport {
   std::vector<EntityDiagnostic> failures;
   std::vector<std::string> notes;
   [[nodiscard]] bool ok() const { return failures.empty(); }
+
+  /// Appends a failure of `entity` located at grid-space point `where_grid` (stored in model units
+  /// through the grid's transform), suggesting half the grid's cell size.
+  void fail(const Grid& grid, EntityRef entity, std::string kind, const Vec3& where_grid, std::string reason);
 };
 
 }  // namespace hexembed

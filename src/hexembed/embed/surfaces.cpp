@@ -129,13 +129,7 @@ EmbedReport label_cells(const BRepQuery& query, const std::vector<VolumeId>& cla
   EmbedReport report;
   Labels labels(embedding);
   auto diag = [&](EntityRef ent, const std::string& kind, const Vec3& where_grid, const std::string& reason) {
-    EntityDiagnostic d;
-    d.entity = ent;
-    d.kind = kind;
-    d.where = tf.to_model(where_grid);
-    d.reason = reason;
-    d.suggested_cell_size = 0.5 * grid.spacing();
-    report.failures.push_back(d);
+    report.fail(grid, ent, kind, where_grid, reason);
   };
 
   // Step 1: the decided cells stay; every other cell takes the side its centre lies on.
@@ -304,13 +298,7 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
   EmbedReport report;
   Labels labels(embedding);
   auto diag = [&](EntityRef ent, const std::string& kind, const Vec3& where_grid, const std::string& reason) {
-    EntityDiagnostic d;
-    d.entity = ent;
-    d.kind = kind;
-    d.where = tf.to_model(where_grid);
-    d.reason = reason;
-    d.suggested_cell_size = 0.5 * grid.spacing();
-    report.failures.push_back(d);
+    report.fail(grid, ent, kind, where_grid, reason);
   };
 
   // Step 4: surfaces (4.3): advancing fronts over the boundary faces from the captured ones.
