@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <tuple>
 #include <vector>
 
@@ -145,6 +146,31 @@ BRepStats measure_brep(const BRep& brep, const BRepQuery& query) {
     f.where = curve_midpoint(brep, c, f.size);
     f.a = {Dim::Curve, c};
     f.kind = "short curve";
+    if (smaller(f, best)) best = f;
+  }
+  // Narrow surfaces: the width w of the rectangle with the surface's area A and perimeter P
+  // (A = wL, P = 2(w + L)): exact for rectangles and strips, a quarter of the perimeter for round
+  // shapes (no real solution). A surface without boundary has no width.
+  for (SurfaceId s = 0; s < brep.num_surfaces(); ++s) {
+    const auto& tris = brep.surfaces[static_cast<std::size_t>(s)].triangles;
+    std::map<std::pair<Index, Index>, int> uses;
+    for (const Triangle& t : tris)
+      for (int k = 0; k < 3; ++k) ++uses[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
+    double perimeter = 0.0;
+    Index rim_point = kNone;
+    for (const auto& [e, n] : uses) {
+      if (n != 1) continue;
+      perimeter += (brep.points[static_cast<std::size_t>(e.first)] - brep.points[static_cast<std::size_t>(e.second)]).norm();
+      rim_point = e.first;
+    }
+    if (!(perimeter > 0)) continue;
+    FeatureSize f;
+    const double half = 0.5 * perimeter, area = surface_area(brep, s);
+    const double disc = half * half - 4.0 * area;
+    f.size = disc > 0 ? 0.5 * (half - std::sqrt(disc)) : 0.25 * perimeter;
+    f.where = brep.points[static_cast<std::size_t>(rim_point)];
+    f.a = {Dim::Surface, s};
+    f.kind = "narrow surface";
     if (smaller(f, best)) best = f;
   }
   const FeatureSize rays = ray_features(brep, query, st.diagonal);
