@@ -433,6 +433,20 @@ struct BRepQuery::Impl {
 
   // ---- queries ---------------------------------------------------------------------------------
 
+
+  /// An unbounded Embree point query at p (in the BVH's shifted float frame) with `callback`, which
+  /// does the exact double-precision work on `data`.
+  void run_point_query(RTCScene scene, const Vec3& p, RTCPointQueryFunction callback, void* data) const {
+    RTCPointQuery query;
+    query.x = static_cast<float>(p.x() - shift.x());
+    query.y = static_cast<float>(p.y() - shift.y());
+    query.z = static_cast<float>(p.z() - shift.z());
+    query.time = 0.0f;
+    query.radius = std::numeric_limits<float>::infinity();
+    RTCPointQueryContext ctx;
+    rtcInitPointQueryContext(&ctx);
+    rtcPointQuery(scene, &query, &ctx, callback, data);
+  }
   SurfacePoint closest_surface(RTCScene scene, SurfaceId fixed, const Vec3& p) const {
     SurfaceQueryData q;
     q.impl = this;
@@ -445,15 +459,7 @@ struct BRepQuery::Impl {
       for (Index i = 0; i < n; ++i) consider_triangle(q, fixed, i);
       return q.best;
     }
-    RTCPointQuery query;
-    query.x = static_cast<float>(p.x() - shift.x());
-    query.y = static_cast<float>(p.y() - shift.y());
-    query.z = static_cast<float>(p.z() - shift.z());
-    query.time = 0.0f;
-    query.radius = std::numeric_limits<float>::infinity();
-    RTCPointQueryContext ctx;
-    rtcInitPointQueryContext(&ctx);
-    rtcPointQuery(scene, &query, &ctx, triangle_point_query, &q);
+    run_point_query(scene, p, triangle_point_query, &q);
     return q.best;
   }
 
@@ -469,15 +475,7 @@ struct BRepQuery::Impl {
       for (Index i = 0; i < n; ++i) consider_segment(q, fixed, i);
       return q.best;
     }
-    RTCPointQuery query;
-    query.x = static_cast<float>(p.x() - shift.x());
-    query.y = static_cast<float>(p.y() - shift.y());
-    query.z = static_cast<float>(p.z() - shift.z());
-    query.time = 0.0f;
-    query.radius = std::numeric_limits<float>::infinity();
-    RTCPointQueryContext ctx;
-    rtcInitPointQueryContext(&ctx);
-    rtcPointQuery(scene, &query, &ctx, segment_point_query, &q);
+    run_point_query(scene, p, segment_point_query, &q);
     return q.best;
   }
 
