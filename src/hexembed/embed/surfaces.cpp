@@ -128,9 +128,6 @@ EmbedReport label_cells(const BRepQuery& query, const std::vector<VolumeId>& cla
   const GridIndex ncell = grid.num_cells();
   EmbedReport report;
   Labels labels(embedding);
-  auto diag = [&](EntityRef ent, const std::string& kind, const Vec3& where_grid, const std::string& reason) {
-    report.fail(grid, ent, kind, where_grid, reason);
-  };
 
   // Step 1: the decided cells stay; every other cell takes the side its centre lies on.
   std::vector<std::uint8_t> forced(static_cast<std::size_t>(ncell), 0);
@@ -225,7 +222,7 @@ EmbedReport label_cells(const BRepQuery& query, const std::vector<VolumeId>& cla
   std::sort(unresolved.begin(), unresolved.end());
   unresolved.erase(std::unique(unresolved.begin(), unresolved.end()), unresolved.end());
   if (!unresolved.empty()) {
-    diag({Dim::Volume, 0}, "non-manifold", grid.node_position(unresolved.front()),
+    report.fail(grid, {Dim::Volume, 0}, "non-manifold", grid.node_position(unresolved.front()),
          fmt::format("{} grid nodes keep a non-manifold arrangement of cells that the vertex and curve stages fixed "
                      "(features closer than a cell)",
                      unresolved.size()));
@@ -275,10 +272,10 @@ EmbedReport label_cells(const BRepQuery& query, const std::vector<VolumeId>& cla
     }
     if (forced_count == 0 && largest != kNone) keep[static_cast<std::size_t>(largest)] = true;
     if (largest == kNone) {
-      diag({Dim::Volume, v}, "empty volume", grid.origin(),
+      report.fail(grid, {Dim::Volume, v}, "empty volume", grid.origin(),
            "no cell of the grid lies in this volume (a part thinner than a cell)");
     } else if (forced_count > 1) {
-      diag({Dim::Volume, v}, "volume split", grid.origin(),
+      report.fail(grid, {Dim::Volume, v}, "volume split", grid.origin(),
            fmt::format("its cells fall into {} pieces (a section thinner than a cell)", forced_count));
     }
   }
@@ -297,9 +294,6 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
   const GridIndex ncell = grid.num_cells();
   EmbedReport report;
   Labels labels(embedding);
-  auto diag = [&](EntityRef ent, const std::string& kind, const Vec3& where_grid, const std::string& reason) {
-    report.fail(grid, ent, kind, where_grid, reason);
-  };
 
   // Step 4: surfaces (4.3): advancing fronts over the boundary faces from the captured ones.
   // A boundary face of v separates a cell of v from one that is not; its "inner" cell is v's.
@@ -324,7 +318,7 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
   for (const auto& [f, s] : embedding.sorted_faces()) {
     VolumeId v = kNone;
     if (inner_cell(f, &v) == kNoGrid) {
-      diag({Dim::Surface, s}, "lost face", grid.face_center(f),
+      report.fail(grid, {Dim::Surface, s}, "lost face", grid.face_center(f),
            "a face captured at one of its vertices or curves is no longer on the volume's boundary");
       continue;
     }
@@ -355,7 +349,7 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
   };
   advance(front);
   for (const auto& [pair, f] : leaks) {
-    diag({Dim::Surface, pair.first}, "leak", grid.face_center(f),
+    report.fail(grid, {Dim::Surface, pair.first}, "leak", grid.face_center(f),
          fmt::format("its faces meet those of surface {} away from any curve between them (a gap or wall "
                      "thinner than a cell, or a curve that could not be embedded)",
                      pair.second));
@@ -400,7 +394,7 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
       for (const auto& [s, k] : votes)
         if (k > top) top = k, pick = s;
       if (pick != kNone && seeded.count(pick)) {
-        diag({Dim::Surface, pick}, "stray faces", grid.face_center(f),
+        report.fail(grid, {Dim::Surface, pick}, "stray faces", grid.face_center(f),
              fmt::format("{} boundary faces near it are not connected to the rest of it", piece.size()));
       }
       for (GridIndex g : piece) face_surface[g] = pick;
@@ -425,19 +419,10 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
     if (per_surface[static_cast<std::size_t>(s)] == 0) {
       const auto& tri = brep.surfaces[static_cast<std::size_t>(s)].triangles;
       const Vec3 at = tri.empty() ? Vec3::Zero() : brep.points[static_cast<std::size_t>(tri[0][0])];
-      diag({Dim::Surface, s}, "surface lost", tf.to_grid(at), "no grid face could be given to this surface");
+      report.fail(grid, {Dim::Surface, s}, "surface lost", tf.to_grid(at), "no grid face could be given to this surface");
     }
   }
   report_progress(options.progress, "surfaces", 1.0);
-  return report;
-}
-
-EmbedReport embed_surfaces_and_volumes(const BRepQuery& query, const std::vector<VolumeId>& classification,
-                                       Embedding& embedding, const SurfaceOptions& options) {
-  EmbedReport report = label_cells(query, classification, embedding, options);
-  EmbedReport more = embed_surfaces(query, embedding, options);
-  for (auto& f : more.failures) report.failures.push_back(std::move(f));
-  for (auto& n : more.notes) report.notes.push_back(std::move(n));
   return report;
 }
 

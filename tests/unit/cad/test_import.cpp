@@ -1,3 +1,4 @@
+#include "expect_error.hpp"
 #include "hexembed/cad/import.hpp"
 
 #include "hexembed/core/errors.hpp"
@@ -15,17 +16,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-template <class E, class F>
-void expect_error(F&& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception";
-  } catch (const E& e) {
-    for (const std::string& p : parts) EXPECT_THAT(e.what(), HasSubstr(p));
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-  }
-}
+using test::expect_error;
 
 TEST(ModelExtensions, ListsEveryFormatLowerCaseWithTheDot) {
   const std::vector<std::string> ext = model_extensions();

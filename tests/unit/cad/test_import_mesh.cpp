@@ -1,3 +1,4 @@
+#include "expect_error.hpp"
 #include "hexembed/brep/finalize.hpp"
 #include "hexembed/cad/import.hpp"
 #include "hexembed/core/errors.hpp"
@@ -19,17 +20,7 @@ namespace {
 using test::TestMesh;
 using ::testing::HasSubstr;
 
-template <class E, class F>
-void expect_error(F&& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception";
-  } catch (const E& e) {
-    for (const std::string& p : parts) EXPECT_THAT(e.what(), HasSubstr(p));
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-  }
-}
+using test::expect_error;
 
 BRep from_mesh(const TestMesh& m, const ImportOptions& o = {}) {
   return brep_from_triangles(m.points, m.triangles, m.groups, "test mesh", o);

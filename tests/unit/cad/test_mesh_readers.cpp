@@ -1,3 +1,4 @@
+#include "expect_error.hpp"
 #include "hexembed/cad/mesh_readers.hpp"
 
 #include "hexembed/core/errors.hpp"
@@ -17,18 +18,7 @@ using test::TestMesh;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-/// Runs `f`, expects exception E with a message containing every piece of `parts`.
-template <class E, class F>
-void expect_error(F&& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception";
-  } catch (const E& e) {
-    for (const std::string& p : parts) EXPECT_THAT(e.what(), HasSubstr(p));
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-  }
-}
+using test::expect_error;
 
 /// The raw mesh describes the same triangles as `m` (corner coordinates in order), up to `tol`.
 void expect_same_triangles(const RawMesh& r, const TestMesh& m, double tol) {
