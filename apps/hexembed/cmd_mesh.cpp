@@ -89,6 +89,8 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   report.begin("grid");
   GridOptions go;
   go.align = cmd.align;
+  if (!cmd.centre_grid)
+    for (VertexId v = 0; v < brep.num_vertices(); ++v) go.plane_points.push_back(brep.vertex_point(v));
   go.cell_size = cmd.cell_size;
   go.cells = cmd.cells;
   if (go.cell_size <= 0 && go.cells <= 0) {

@@ -25,6 +25,7 @@ struct MeshCommand {
   std::string method = "embed";  ///< embed | inout-inside | inout-intersect
   std::string stage = "base";          ///< base | final
   bool align = false;
+  bool centre_grid = false;  ///< centre the grid on the box instead of snapping planes to vertices
   bool binary = false;
   double feature_angle = 30.0;
   double deflection = 0.0;

@@ -74,6 +74,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"base"}))
       ->capture_default_str();
   m->add_flag("--align", mesh.align, "Align the model's tightest bounding box with the grid first");
+  m->add_flag("--centre-grid", mesh.centre_grid,
+              "Centre the grid on the model's box (default: shift it by under half a cell so that grid planes pass "
+              "through the most B-Rep vertices)");
   m->add_flag("--binary", mesh.binary, "Binary MSH instead of ASCII");
   m->add_option("--feature-angle", mesh.feature_angle, "Triangle meshes: dihedral angle (degrees) of a feature edge")
       ->check(CLI::Range(0.0, 180.0))

@@ -419,8 +419,15 @@ bool claim_choice(Embedding& embedding, const NodeState& st, const std::vector<E
     for (GridIndex e : new_edges) embedding.release_edge(e);
     for (GridIndex f : new_faces) embedding.release_face(f);
     for (GridIndex c : new_cells) embedding.set_cell_owner(c, kNone);
+    return false;
   }
-  return ok;
+  // The octants no star took are outside every volume at this vertex. Decided now, so that a
+  // vertex on a neighbouring node cannot take them inside and undo the faces claimed here.
+  for (std::size_t o = 0; o < st.cell.size(); ++o) {
+    const GridIndex c = st.cell[o];
+    if (c != kNoGrid && embedding.cell_owner(c) == kNone) embedding.set_cell_owner(c, kExcluded);
+  }
+  return true;
 }
 
 std::string where_text(const Vec3& p) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", p.x(), p.y(), p.z()); }
@@ -613,6 +620,18 @@ EmbedReport embed_vertices(const BRep& brep, const BRepQuery& query, Embedding& 
           if (respect && st.edge_owner[u] != kNone && st.edge_owner[u] != ends[i].curve) continue;
           if (respect && st.far_owner[u] != kNone && st.far_owner[u] != other) continue;
           allowed[i] = static_cast<std::uint8_t>(allowed[i] | (1u << he));
+        }
+        // A curve whose other vertex sits on an adjacent node, and the only curve between the two
+        // vertices: its chain is the one grid edge between them, so that edge is the only choice.
+        const auto joining = std::count_if(ends.begin(), ends.end(), [&](const End& e) {
+          const Curve& c2 = brep.curves[static_cast<std::size_t>(e.curve)];
+          return (e.at_start ? c2.end : c2.start) == other;
+        });
+        if (respect && other != v && joining == 1) {
+          std::uint8_t direct = 0;
+          for (int he = 0; he < kHalfEdges; ++he)
+            if (st.far_owner[static_cast<std::size_t>(he)] == other) direct = static_cast<std::uint8_t>(1u << he);
+          if ((allowed[i] & direct) != 0) allowed[i] = direct;
         }
       }
       return allowed;

@@ -249,6 +249,41 @@ std::uint64_t estimate_grid_bytes(std::int64_t cells) {
   return static_cast<std::uint64_t>(cells) * 5ULL;
 }
 
+double plane_snap_shift(std::vector<double> coords, double base, double h) {
+  if (coords.empty() || !(h > 0)) return 0.0;
+  // Step 1: each coordinate's offset from the planes, as a fraction of a cell in [0, 1).
+  const double tol = 1e-6;
+  std::vector<double> frac;
+  frac.reserve(coords.size());
+  for (double x : coords) {
+    double f = (x - base) / h;
+    f -= std::floor(f);
+    if (f >= 1.0) f = 0.0;
+    frac.push_back(f);
+  }
+  std::sort(frac.begin(), frac.end());
+  // Step 2: the offset shared by the most coordinates: windows of width 2 tol starting at each
+  // fraction, over the fractions and their copies shifted by one (the window wraps 1 -> 0).
+  const std::size_t n = frac.size();
+  std::vector<double> wrapped(frac);
+  for (double f : frac) wrapped.push_back(f + 1.0);
+  std::size_t best_count = 0;
+  double best_shift = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto end = std::upper_bound(wrapped.begin(), wrapped.end(), frac[i] + 2 * tol);
+    const auto count = static_cast<std::size_t>(end - (wrapped.begin() + static_cast<std::ptrdiff_t>(i)));
+    double shift = frac[i] * h;
+    if (shift > 0.5 * h) shift -= h;
+    if (count > best_count || (count == best_count && std::abs(shift) < std::abs(best_shift))) {
+      best_count = count;
+      best_shift = shift;
+    }
+  }
+  // A single coordinate per offset: nothing to gain; keep the planes where they are.
+  if (best_count < 2) return 0.0;
+  return best_shift;
+}
+
 Grid make_grid(const std::vector<Vec3>& points, const std::vector<Vec3>& area_normals, const GridOptions& options) {
   if (points.empty()) throw InvalidInput("grid: the model has no points");
   for (const Vec3& p : points)
@@ -286,6 +321,23 @@ Grid make_grid(const std::vector<Vec3>& points, const std::vector<Vec3>& area_no
     n[a] = static_cast<std::int64_t>(inner) + 2 * pad;
     origin[a] = 0.5 * (lo[a] + hi[a]) - 0.5 * static_cast<double>(n[a]) * h;
     total *= static_cast<long double>(n[a]);
+  }
+  // Step 4: planes through the most feature points (a shift below half a cell; the padding of at
+  // least one cell keeps the model inside).
+  if (!options.plane_points.empty()) {
+    const auto pad = static_cast<std::int64_t>(std::ceil(options.padding_cells));
+    for (int a = 0; a < 3; ++a) {
+      std::vector<double> coords;
+      coords.reserve(options.plane_points.size());
+      for (const Vec3& p : options.plane_points) coords.push_back(transform.to_grid(p)[a]);
+      const double shift = plane_snap_shift(std::move(coords), origin[a], h);
+      if (pad == 0 && shift != 0.0) {
+        n[a] += 1;  // no padding: one more cell so that the shifted planes still cover the box
+        origin[a] -= shift > 0 ? h - shift : -shift;
+        continue;
+      }
+      origin[a] += shift;
+    }
   }
   if (total > static_cast<long double>(options.max_cells))
     throw InvalidInput(fmt::format("grid: {}x{}x{} = {:.3g} cells is over the limit of {:.3g} cells", n[0], n[1], n[2],

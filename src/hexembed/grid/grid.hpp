@@ -120,9 +120,19 @@ struct GridOptions {
   std::int64_t cells = 0;       ///< cells along the longest side of the (aligned) box; 0 = use cell_size
   double padding_cells = 1.5;   ///< empty cells around the model's box on each side
   bool align = false;           ///< rotate the geometry to its tightest bounding box first
+  /// Model points (the B-Rep vertices) the grid planes should pass through: along each axis the
+  /// grid is shifted by less than half a cell so that the most of them lie on a grid plane (then
+  /// axis-parallel planar faces and their curves fall on grid planes and vertices on nodes).
+  /// Empty: the grid is centred on the model's box.
+  std::vector<Vec3> plane_points;
   /// Upper limit on the number of cells (absurd resolutions are refused before allocating).
   std::int64_t max_cells = 2'000'000'000;
 };
+
+/// Along one axis: the shift in (-h/2, h/2] of grid planes at `base + k h` that puts the most of
+/// `coords` within 1e-6 h of a plane; ties go to the smallest shift (0 when no two coordinates
+/// agree modulo h and none is already on a plane). Model units.
+double plane_snap_shift(std::vector<double> coords, double base, double h);
 
 /// The grid over `points` (model units) with the transform chosen by `options.align`.
 /// `area_normals`: area-weighted triangle normals of the model (used by alignment; may be empty).

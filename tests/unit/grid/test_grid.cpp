@@ -382,5 +382,66 @@ INSTANTIATE_TEST_SUITE_P(Rotations, AlignRotated,
                          ::testing::Values(std::make_tuple(25.0, 1.0, 2.0, 3.0), std::make_tuple(10.0, 0.0, 0.0, 1.0),
                                            std::make_tuple(33.0, -1.0, 0.5, 0.2), std::make_tuple(40.0, 0.3, 1.0, 0.0)));
 
+// plane_snap_shift: the shift of the planes base + k h that puts the most coordinates on a plane.
+TEST(PlaneSnapShift, TableOfCases) {
+  struct Case {
+    std::vector<double> coords;
+    double base, h, expected;
+  };
+  const std::vector<Case> cases = {
+      {{}, 0.0, 1.0, 0.0},                          // nothing to snap to
+      {{0.3}, 0.0, 1.0, 0.0},                       // one coordinate: planes stay
+      {{0.3, 1.3}, 0.0, 1.0, 0.3},                  // two agree modulo h
+      {{0.8, 2.8, 0.1}, 0.0, 1.0, -0.2},            // 0.8 -> shift -0.2 (under half a cell)
+      {{0.25, 1.25, 0.5, 1.5, 2.5}, 0.0, 1.0, 0.5}, // the offset shared by three wins over two
+      {{1.0, 2.0, 0.4, 1.4}, 0.0, 1.0, 0.0},        // a tie: the smaller shift (0) wins
+      {{0.35, 0.85, 1.35}, 0.1, 0.5, 0.25},         // base and h other than 0 and 1
+      {{0.9999999999, 1.0000000001}, 0.0, 1.0, 0.0} // the wrap at 1 -> 0 counts as one plane
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(::testing::PrintToString(c.coords));
+    EXPECT_NEAR(plane_snap_shift(c.coords, c.base, c.h), c.expected, 1e-9);
+  }
+}
+
+TEST(MakeGrid, PlanesPassThroughTheMostVertices) {
+  // A box whose sides are not whole numbers of cells: per axis, one of its two faces (4 vertices
+  // each) can lie on a grid plane; the centred grid puts neither there.
+  const Vec3 lo(0.13, -0.41, 0.07);
+  const auto pts = box_corners(lo, lo + Vec3(1.87, 1.43, 0.97));
+  GridOptions o;
+  o.cell_size = 0.3;
+  auto on_plane = [](const Grid& g, double x, int a) {
+    const double f = (x - g.origin()[a]) / g.spacing();
+    return std::abs(f - std::round(f)) < 1e-9;
+  };
+  auto face_on_plane = [&](const Grid& g, int a) {
+    return on_plane(g, lo[a], a) || on_plane(g, pts.back()[a], a);
+  };
+  const Grid centred = make_grid(pts, {}, o);
+  for (int a = 0; a < 3; ++a) EXPECT_FALSE(face_on_plane(centred, a)) << "the test's box is on the centred planes";
+  o.plane_points = pts;
+  const Grid g = make_grid(pts, {}, o);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_TRUE(face_on_plane(g, a)) << "axis " << a;
+    EXPECT_LT(std::abs(g.origin()[a] - centred.origin()[a]), 0.5 * o.cell_size + 1e-12);
+  }
+  for (const Vec3& p : pts) {  // still inside the grid with padding
+    const Int3 n = g.nearest_node(p);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GE(n[a], 1);
+      EXPECT_LE(n[a], g.cells()[static_cast<std::size_t>(a)] - 1);
+    }
+  }
+  // Without padding the grid grows by one cell where it shifts and still covers the box.
+  o.padding_cells = 0;
+  const Grid tight = make_grid(pts, {}, o);
+  for (const Vec3& p : pts)
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GE(p[a] - tight.origin()[a], -1e-9);
+      EXPECT_LE(p[a], tight.origin()[a] + tight.spacing() * static_cast<double>(tight.cells()[static_cast<std::size_t>(a)]) + 1e-9);
+    }
+}
+
 }  // namespace
 }  // namespace hexembed
