@@ -430,6 +430,21 @@ bool claim_choice(Embedding& embedding, const NodeState& st, const std::vector<E
   return true;
 }
 
+/// True when every point of the curve's polyline lies on the chord between its ends (within 1e-6
+/// of the chord's length): a straight curve.
+bool is_straight(const BRep& brep, const Curve& cu) {
+  const Vec3 a = brep.points[static_cast<std::size_t>(cu.points.front())];
+  const Vec3 b = brep.points[static_cast<std::size_t>(cu.points.back())];
+  const double len = (b - a).norm();
+  if (!(len > 0)) return false;
+  const Vec3 u = (b - a) / len;
+  for (Index p : cu.points) {
+    const Vec3 d = brep.points[static_cast<std::size_t>(p)] - a;
+    if ((d - d.dot(u) * u).norm() > 1e-6 * len) return false;
+  }
+  return true;
+}
+
 std::string where_text(const Vec3& p) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", p.x(), p.y(), p.z()); }
 
 }  // namespace
@@ -446,7 +461,7 @@ const CurveEndChoice* VertexEmbedding::find_end(VertexId v, CurveId c, bool at_s
 
 std::vector<Int3> assign_vertex_nodes(const Grid& grid, std::span<const Vec3> points,
                                       std::span<const std::vector<VertexId>> related, int search_radius,
-                                      std::vector<bool>* displaced) {
+                                      std::vector<bool>* displaced, std::span<const std::vector<Vec3>> fronts) {
   const std::size_t n = points.size();
   if (related.size() != n) {
     throw InvalidInput(fmt::format("assign_vertex_nodes: {} relation lists for {} vertices", related.size(), n));
@@ -454,13 +469,57 @@ std::vector<Int3> assign_vertex_nodes(const Grid& grid, std::span<const Vec3> po
   if (static_cast<GridIndex>(n) > grid.num_nodes()) {
     throw ResourceError(fmt::format("assign_vertex_nodes: {} vertices do not fit on {} grid nodes", n, grid.num_nodes()));
   }
+  if (!fronts.empty() && fronts.size() != n) {
+    throw InvalidInput(fmt::format("assign_vertex_nodes: {} front lists for {} vertices", fronts.size(), n));
+  }
   std::vector<Int3> out(n);
   std::vector<bool> moved(n, false);
-  // Step 1: nearest nodes; the closest vertex per node keeps it (order: distance, then id).
+  // How many of v's curved curves a node at c lies behind (see `fronts`).
+  auto behind = [&](std::size_t v, const Int3& c) {
+    if (fronts.empty()) return 0;
+    const Vec3 off = grid.node_position(c) - points[v];
+    const double eps = 1e-9 * grid.spacing();
+    return static_cast<int>(
+        std::count_if(fronts[v].begin(), fronts[v].end(), [&](const Vec3& t) { return off.dot(t) < -eps; }));
+  };
+  // Step 1: nearest nodes (in front of the vertex's arcs where given); the closest vertex per node
+  // keeps it (order: distance, then id).
   std::vector<Int3> want(n);
   std::vector<double> d2(n);
+  // Crowded vertices (another within two cells) keep their nearest node: moving them to a corner
+  // in front of their arcs would only trade the arcs' ends for collisions with their neighbours.
+  std::vector<bool> crowded(n, false);
+  if (!fronts.empty()) {
+    std::map<std::array<std::int64_t, 3>, std::vector<std::size_t>> buckets;  // 2-cell buckets
+    auto bucket_of = [&](const Vec3& p) {
+      std::array<std::int64_t, 3> b{};
+      for (int a = 0; a < 3; ++a) b[static_cast<std::size_t>(a)] = static_cast<std::int64_t>(std::floor(p[a] / (2 * grid.spacing())));
+      return b;
+    };
+    for (std::size_t v = 0; v < n; ++v) buckets[bucket_of(points[v])].push_back(v);
+    for (std::size_t v = 0; v < n; ++v) {
+      const auto b = bucket_of(points[v]);
+      for (int o = 0; o < 27 && !crowded[v]; ++o) {
+        const std::array<std::int64_t, 3> nb{b[0] + o % 3 - 1, b[1] + (o / 3) % 3 - 1, b[2] + o / 9 - 1};
+        auto it = buckets.find(nb);
+        if (it == buckets.end()) continue;
+        for (std::size_t w : it->second)
+          if (w != v && (points[w] - points[v]).norm() < 2 * grid.spacing()) crowded[v] = true;
+      }
+    }
+  }
   for (std::size_t v = 0; v < n; ++v) {
     want[v] = grid.nearest_node(points[v]);
+    if (!fronts.empty() && !fronts[v].empty() && !crowded[v]) {
+      const Int3 cell = grid.containing_cell(points[v]);
+      std::pair<int, double> best{behind(v, want[v]), dist2(grid, points[v], want[v])};
+      for (int o = 0; o < 8; ++o) {
+        const Int3 c{cell[0] + (o & 1), cell[1] + ((o >> 1) & 1), cell[2] + ((o >> 2) & 1)};
+        if (!grid.node_in_range(c)) continue;
+        const std::pair<int, double> key{behind(v, c), dist2(grid, points[v], c)};
+        if (key < best) best = key, want[v] = c;
+      }
+    }
     d2[v] = dist2(grid, points[v], want[v]);
   }
   std::vector<std::size_t> order(n);
@@ -490,7 +549,7 @@ std::vector<Int3> assign_vertex_nodes(const Grid& grid, std::span<const Vec3> po
   for (std::size_t v : losers) {
     bool found = false;
     for (std::int64_t r = std::max(search_radius, 1);; r *= 2) {
-      std::tuple<int, double, GridIndex> best{2, 0.0, kNoGrid};
+      std::tuple<int, double, GridIndex> best{4, 0.0, kNoGrid};
       Int3 best_c{};
       bool covers_grid = true;
       std::array<std::int64_t, 3> lo{}, hi{};
@@ -505,7 +564,9 @@ std::vector<Int3> assign_vertex_nodes(const Grid& grid, std::span<const Vec3> po
             const Int3 c{i, j, k};
             const GridIndex id = grid.node_id(c);
             if (taken.count(id)) continue;
-            const std::tuple<int, double, GridIndex> key{adjacent_unrelated(c, v) ? 1 : 0, dist2(grid, points[v], c), id};
+            const int front = crowded[v] ? 0 : std::min(behind(v, c), 1);
+            const std::tuple<int, double, GridIndex> key{(adjacent_unrelated(c, v) ? 2 : 0) + front,
+                                                         dist2(grid, points[v], c), id};
             if (std::get<2>(best) == kNoGrid || key < best) {
               best = key;
               best_c = c;
@@ -560,9 +621,20 @@ EmbedReport embed_vertices(const BRep& brep, const BRepQuery& query, Embedding& 
     std::sort(r.begin(), r.end());
     r.erase(std::unique(r.begin(), r.end()), r.end());
   }
+  // The directions the curved curves leave each vertex in (straight ones need none).
+  std::vector<std::vector<Vec3>> fronts(static_cast<std::size_t>(nv));
+  for (CurveId c = 0; c < brep.num_curves(); ++c) {
+    const Curve& cu = brep.curves[static_cast<std::size_t>(c)];
+    if (cu.start == kNone || is_straight(brep, cu)) continue;
+    for (const bool at_start : {true, false}) {
+      const VertexId v = at_start ? cu.start : cu.end;
+      const Vec3 t = xf.vector_to_grid(curve_end_geometry(brep, c, at_start, 0.5 * h).direction);
+      if (t.norm() > 0) fronts[static_cast<std::size_t>(v)].push_back(t.normalized());
+    }
+  }
   std::vector<bool> displaced;
   const std::vector<Int3> coords =
-      assign_vertex_nodes(grid, points, related, options.collision_search_radius, &displaced);
+      assign_vertex_nodes(grid, points, related, options.collision_search_radius, &displaced, fronts);
   Index moved = 0;
   for (VertexId v = 0; v < nv; ++v) {
     VertexChoice& vc = res.vertices[static_cast<std::size_t>(v)];

@@ -40,9 +40,17 @@ struct VertexOptions {
 /// edge). Returns the lattice coordinate per vertex; `displaced[v]` (optional output) is set for
 /// the vertices moved off their nearest node. Throws InvalidInput for size mismatches and
 /// ResourceError when there are more vertices than nodes.
+///
+/// `fronts[v]` (optional, grid space) lists the directions in which v's curved curves leave it.
+/// Where given, the wanted node is the corner of the cell containing v that lies behind the fewest
+/// of them (a negative dot product with the node's offset from v), then the nearest; a node behind
+/// the start of an arc would take the curve's first grid edge back over its end (and a projection
+/// onto the arc from there can fall onto its other end). Straight curves need no entry. Vertices
+/// with another vertex within two cells keep the plain rule (their room is needed for collisions).
 std::vector<Int3> assign_vertex_nodes(const Grid& grid, std::span<const Vec3> points,
                                       std::span<const std::vector<VertexId>> related, int search_radius,
-                                      std::vector<bool>* displaced = nullptr);
+                                      std::vector<bool>* displaced = nullptr,
+                                      std::span<const std::vector<Vec3>> fronts = {});
 
 /// What the stage chose for one curve end at a vertex.
 struct CurveEndChoice {

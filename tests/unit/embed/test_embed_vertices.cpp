@@ -239,6 +239,77 @@ TEST(EmbedVertices, AssignNodesAvoidsUnrelatedNeighbours) {
   EXPECT_THROW((void)assign_vertex_nodes(g, pts, std::vector<std::vector<VertexId>>(2), 2), InvalidInput);
 }
 
+TEST(EmbedVertices, AssignNodesInFrontOfArcs) {
+  // A vertex at (2.4, 2.3, 2.2): its nearest node is (2,2,2). An arc leaving along +x puts that
+  // node behind it; the wanted node is then the nearest cell corner in front: (3,2,2).
+  const Grid g(Vec3(0, 0, 0), 1.0, {6, 6, 6});
+  const std::vector<Vec3> pts{Vec3(2.4, 2.3, 2.2)};
+  const std::vector<std::vector<VertexId>> related{{}};
+  const std::vector<std::vector<Vec3>> none{{}};
+  EXPECT_EQ(assign_vertex_nodes(g, pts, related, 2, nullptr, none)[0], (Int3{2, 2, 2}));
+  const std::vector<std::vector<Vec3>> plus_x{{Vec3(1, 0, 0)}};
+  EXPECT_EQ(assign_vertex_nodes(g, pts, related, 2, nullptr, plus_x)[0], (Int3{3, 2, 2}));
+  // Two arcs leaving along +x and +y: the corner in front of both.
+  const std::vector<std::vector<Vec3>> xy{{Vec3(1, 0, 0), Vec3(0, 1, 0)}};
+  EXPECT_EQ(assign_vertex_nodes(g, pts, related, 2, nullptr, xy)[0], (Int3{3, 3, 2}));
+  // Opposite arcs (+x and -x): every corner is behind one of them; the nearest is kept.
+  const std::vector<std::vector<Vec3>> opposite{{Vec3(1, 0, 0), Vec3(-1, 0, 0)}};
+  EXPECT_EQ(assign_vertex_nodes(g, pts, related, 2, nullptr, opposite)[0], (Int3{2, 2, 2}));
+  // A vertex on a node is behind nothing: it stays.
+  const std::vector<Vec3> on{Vec3(2, 2, 2)};
+  EXPECT_EQ(assign_vertex_nodes(g, on, related, 2, nullptr, plus_x)[0], (Int3{2, 2, 2}));
+  EXPECT_THROW((void)assign_vertex_nodes(g, pts, related, 2, nullptr, std::vector<std::vector<Vec3>>(2)), InvalidInput);
+}
+
+TEST(EmbedVertices, CurveBetweenAdjacentNodesTakesTheirEdge) {
+  // A box 3 x 3 x 1.1 cells: its short vertical edges (1.1 cells) join vertices on adjacent nodes
+  // wherever rounding puts them one node apart. Each such curve must be paired, at both of its
+  // vertices, with the one grid edge between the two nodes, whatever mu prefers.
+  const BRep b = box_brep(Vec3(0.05, 0.05, 0.05), Vec3(3.05, 3.05, 1.15));
+  Embedding emb(Grid(Vec3(-2, -2, -2), 1.0, {8, 8, 6}));
+  const BRepQuery q(b);
+  VertexEmbedding ve;
+  const EmbedReport r = embed_vertices(b, q, emb, {}, &ve);
+  ASSERT_TRUE(r.ok()) << r.failures[0].reason;
+  const Grid& g = emb.grid();
+  int adjacent = 0;
+  for (CurveId c = 0; c < b.num_curves(); ++c) {
+    const Curve& cu = b.curves[static_cast<std::size_t>(c)];
+    const Int3 a = ve.vertices[static_cast<std::size_t>(cu.start)].coord;
+    const Int3 e = ve.vertices[static_cast<std::size_t>(cu.end)].coord;
+    if (std::abs(a[0] - e[0]) + std::abs(a[1] - e[1]) + std::abs(a[2] - e[2]) != 1) continue;
+    ++adjacent;
+    const CurveEndChoice* s = ve.find_end(cu.start, c, true);
+    const CurveEndChoice* t = ve.find_end(cu.end, c, false);
+    ASSERT_TRUE(s && t);
+    EXPECT_EQ(s->grid_edge, t->grid_edge) << "curve " << c;
+    const auto ends = g.edge_nodes(s->grid_edge);
+    EXPECT_TRUE((ends[0] == g.node_id(a) && ends[1] == g.node_id(e)) || (ends[1] == g.node_id(a) && ends[0] == g.node_id(e)));
+  }
+  EXPECT_EQ(adjacent, 4);  // the four vertical edges
+}
+
+TEST(EmbedVertices, UnusedOctantsAreDecidedOutside) {
+  // After a vertex is embedded, every octant at its node is either one of its inside cells or
+  // decided outside, so that a later vertex cannot take it inside.
+  const BRep b = box_brep(Vec3(0.1, 0.1, 0.1), Vec3(3.1, 3.1, 3.1));
+  Embedding emb(Grid(Vec3(-2, -2, -2), 1.0, {8, 8, 8}));
+  const BRepQuery q(b);
+  VertexEmbedding ve;
+  ASSERT_TRUE(embed_vertices(b, q, emb, {}, &ve).ok());
+  for (const VertexChoice& vc : ve.vertices) {
+    int inside = 0, outside = 0;
+    for (int o = 0; o < 8; ++o) {
+      const GridIndex c = emb.grid().cell_id(Int3{vc.coord[0] - 1 + (o & 1), vc.coord[1] - 1 + ((o >> 1) & 1),
+                                                  vc.coord[2] - 1 + ((o >> 2) & 1)});
+      inside += emb.cell_owner(c) == 0;
+      outside += emb.cell_owner(c) == kExcluded;
+    }
+    EXPECT_EQ(inside, 1);  // a box corner: one octant inside
+    EXPECT_EQ(outside, 7);
+  }
+}
+
 TEST(EmbedVertices, PyramidApexValence4) {
   const BRep b = generate_model("pyramid4");
   // The apex is the vertex at (0, 0, 1).
