@@ -1,4 +1,4 @@
-// `hexembed mesh`: import -> grid -> base grid (embedding) -> hex mesh -> verify -> write.
+// `hexembed mesh`: import -> grid -> base grid (embedding) -> hex mesh -> completion -> verify -> write.
 
 #include "commands.hpp"
 #include "progress_bar.hpp"
@@ -8,6 +8,7 @@
 #include "hexembed/brep/measure.hpp"
 #include "hexembed/brep/query.hpp"
 #include "hexembed/cad/import.hpp"
+#include "hexembed/complete/complete.hpp"
 #include "hexembed/core/errors.hpp"
 #include "hexembed/core/memory.hpp"
 #include "hexembed/embed/embed_features.hpp"
@@ -16,10 +17,12 @@
 #include "hexembed/grid/grid.hpp"
 #include "hexembed/io/write_mesh.hpp"
 #include "hexembed/mesh/from_embedding.hpp"
+#include "hexembed/quality/mesh_quality.hpp"
 #include "hexembed/verify/verify.hpp"
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -54,6 +57,13 @@ std::vector<Vec3> used_points(const BRep& brep) {
   for (std::size_t i = 0; i < used.size(); ++i)
     if (used[i]) out.push_back(brep.points[i]);
   return out;
+}
+
+/// True for the formats OpenCASCADE reads (which can be re-tessellated).
+bool is_cad_file(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return ext == ".step" || ext == ".stp" || ext == ".iges" || ext == ".igs" || ext == ".brep" || ext == ".brp";
 }
 
 }  // namespace
@@ -128,20 +138,51 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   report.begin("mesh");
   MeshFromEmbeddingOptions mo;
   mo.progress = bar.hook();
-  const HexMesh mesh = mesh_from_embedding(brep, embedding, mo);
+  HexMesh mesh = mesh_from_embedding(brep, embedding, mo);
   if (mesh.num_hexes() == 0)
     throw TopologyError(fmt::format("{}: no cell of the grid lies in the model at cell size {:.4g}; use smaller cells",
                                     cmd.input, grid.spacing()));
 
-  // Step 5: verify topological equivalence independently of how the mesh was made.
+  // Step 5: verify topological equivalence of the base mesh, independently of how it was made.
   report.begin("verify");
   VerifyOptions vo;
   vo.match_by_geometry = false;
-  const VerifyReport vr = verify_against_brep(mesh, brep, query, vo);
-  bar.finish();
+  VerifyReport vr = verify_against_brep(mesh, brep, query, vo);
 
-  // Step 6: write every output (each atomically); a failed embedding writes nothing unless asked.
-  const bool failed = !baseline && (!er.ok() || !vr.ok());
+  // Step 6: completion (final stage) of a base mesh that is topologically equivalent: sheets,
+  // projection onto a tessellation fine enough for it (re-tessellated when the first was coarse),
+  // smoothing and untangling; the result verified again.
+  std::optional<CompleteReport> cr;
+  if (cmd.stage == "final" && er.ok() && vr.ok()) {
+    report.begin("complete");
+    std::optional<BRep> fine;
+    const double want = 0.02 * grid.spacing();
+    if (is_cad_file(cmd.input) && cmd.deflection <= 0 && brep.info.tessellation_deflection > want) {
+      ImportOptions fo = io;
+      fo.deflection = want;
+      fine = import_model(cmd.input, fo);
+      if (fine->num_vertices() != brep.num_vertices() || fine->num_curves() != brep.num_curves() ||
+          fine->num_surfaces() != brep.num_surfaces()) {
+        say(common, "hexembed: note: the finer tessellation has other entities; projecting onto the first one");
+        fine.reset();
+      }
+    }
+    const BRep& target = fine ? *fine : brep;
+    const BRepQuery target_query(target);
+    CompleteOptions co;
+    co.pillow = cmd.pillow == "none" ? PillowMode::None : cmd.pillow == "surfaces" ? PillowMode::Surfaces : PillowMode::Curves;
+    co.smooth.min_quality = cmd.min_quality;
+    co.smooth.max_iterations = cmd.max_iterations;
+    co.progress = bar.hook();
+    cr = complete_mesh(target_query, mesh, co);
+    vr = verify_against_brep(mesh, brep, query, vo);
+  }
+  bar.finish();
+  const MeshQuality quality = measure_quality(mesh);
+
+  // Step 7: write every output (each atomically); a failed embedding writes nothing unless asked.
+  const bool inverted = cr && quality.inverted > 0;
+  const bool failed = (!baseline && (!er.ok() || !vr.ok())) || inverted;
   report.begin("write");
   WriteOptions wo;
   wo.msh.binary = cmd.binary;
@@ -159,6 +200,22 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
                      {"reason", d.reason},
                      {"suggested_cell_size", d.suggested_cell_size}});
   report.data()["diagnostics"] = diags;
+  report.data()["quality"] = {{"min_scaled_jacobian", quality.min_scaled_jacobian},
+                              {"mean_scaled_jacobian", quality.mean_scaled_jacobian},
+                              {"max_condition", quality.max_condition},
+                              {"max_edge_ratio", quality.max_edge_ratio},
+                              {"inverted", quality.inverted},
+                              {"sj_histogram", {{"edges", quality.sj_histogram.edges}, {"counts", quality.sj_histogram.counts}}}};
+  if (cr) {
+    report.data()["completion"] = {{"pillow_hexes", cr->pillow.new_hexes},
+                                   {"max_vertex_move", cr->project.max_vertex_move},
+                                   {"max_curve_move", cr->project.max_curve_move},
+                                   {"max_surface_move", cr->project.max_surface_move},
+                                   {"smoothing_sweeps", cr->smooth.iterations},
+                                   {"initial_min_scaled_jacobian", cr->smooth.initial_min},
+                                   {"reached_min_quality", cr->smooth.reached},
+                                   {"notes", cr->project.notes}};
+  }
   if (!cmd.report.empty()) report.write(cmd.report);
 
   // Per-entity diagnostics: always on stderr (even with --quiet) when meshing failed.
@@ -169,6 +226,14 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
                                                      : std::string())
                    .c_str(),
                stderr);
+  }
+  if (inverted) {
+    std::fputs(fmt::format("hexembed: meshing failed: {} hexes remain inverted after smoothing (worst scaled Jacobian "
+                           "{:.3f}); a finer --cell-size usually helps\n",
+                           quality.inverted, quality.min_scaled_jacobian)
+                   .c_str(),
+               stderr);
+    return 1;
   }
   if (failed) {
     std::fputs(fmt::format("hexembed: meshing failed: {} entities could not be embedded, {} verifier findings{}\n",
@@ -181,6 +246,17 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   say(common, fmt::format("hexembed: {} hexes, {} nodes on a {}x{}x{} grid (cell {:.4g}) -> {}", mesh.num_hexes(),
                           mesh.num_nodes(), grid.cells()[0], grid.cells()[1], grid.cells()[2], grid.spacing(),
                           fmt::join(cmd.outputs, ", ")));
+  if (cr) {
+    say(common, fmt::format("hexembed: completed: {} sheet hexes; smoothing {} sweeps, worst scaled Jacobian {:.3f} -> "
+                            "{:.3f} ({} the target {})",
+                            cr->pillow.new_hexes, cr->smooth.iterations, cr->smooth.initial_min, quality.min_scaled_jacobian,
+                            cr->smooth.reached ? "reached" : "below", cmd.min_quality));
+    for (const auto& n : cr->project.notes) say(common, "hexembed: note: " + n);
+  }
+  say(common, fmt::format("hexembed: scaled Jacobian min {:.3f} mean {:.3f}; condition max {:.3g}; edge ratio max {:.3g}",
+                          quality.min_scaled_jacobian, quality.mean_scaled_jacobian, quality.max_condition,
+                          quality.max_edge_ratio));
+  if (!common.quiet) std::fputs(format_histogram(quality.sj_histogram).c_str(), stderr);
   if (vr.ok()) {
     say(common, "hexembed: topologically equivalent to the B-Rep (verified)");
     return 0;

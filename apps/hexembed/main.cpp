@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   MeshCommand mesh;
   auto* m = app.add_subcommand("mesh", "Mesh a model (STEP, IGES, BREP, STL, OBJ, OFF, PLY) into hexahedra");
   m->add_option("input", mesh.input, "The model file")->required();
-  m->add_option("-o,--output", mesh.outputs, "Output mesh, format by extension (.msh, .vtu); may repeat")->required();
+  m->add_option("-o,--output", mesh.outputs, "Output mesh, format by extension (.msh, .vtu, .exo, .inp); may repeat")->required();
   auto* cs = m->add_option("--cell-size", mesh.cell_size, "Cell edge length in model units")
                  ->check(kPositive);
   auto* cn = m->add_option("--cells", mesh.cells, "Cells along the longest side of the model's box")
@@ -70,8 +70,21 @@ int main(int argc, char** argv) {
                 "inout-intersect: inside plus cut cells (baseline)")
       ->check(CLI::IsMember({"embed", "inout-inside", "inout-intersect"}))
       ->capture_default_str();
-  m->add_option("--stage", mesh.stage, "base: the embedded grid itself")
-      ->check(CLI::IsMember({"base"}))
+  m->add_option("--stage", mesh.stage,
+                "base: the embedded grid itself; final: boundary sheets, nodes projected onto the geometry, "
+                "smoothed and untangled")
+      ->check(CLI::IsMember({"base", "final"}))
+      ->capture_default_str();
+  m->add_option("--pillow", mesh.pillow,
+                "final stage: surfaces: a sheet of hexes along every surface; curves: that and a sheet along the "
+                "curves of every surface whose quads fold on a curve; none")
+      ->check(CLI::IsMember({"curves", "surfaces", "none"}))
+      ->capture_default_str();
+  m->add_option("--min-quality", mesh.min_quality, "final stage: smoothing stops when every hex reaches this scaled Jacobian")
+      ->check(CLI::Range(-1.0, 1.0))
+      ->capture_default_str();
+  m->add_option("--max-iterations", mesh.max_iterations, "final stage: most smoothing sweeps")
+      ->check(CLI::Range(0, 100000))
       ->capture_default_str();
   m->add_flag("--align", mesh.align, "Align the model's tightest bounding box with the grid first");
   m->add_flag("--centre-grid", mesh.centre_grid,

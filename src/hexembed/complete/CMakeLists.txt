@@ -1,1 +1,1 @@
-hexembed_module(complete DEPS hexembed::mesh)
+hexembed_module(complete DEPS hexembed::mesh hexembed::quality)

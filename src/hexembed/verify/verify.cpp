@@ -3,6 +3,8 @@
 // the mesh's own topology and, for the B-Rep checks, the B-Rep and its query structure.
 #include "hexembed/verify/verify.hpp"
 
+#include "hexembed/quality/metrics.hpp"
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <tbb/blocked_range.h>
@@ -100,26 +102,6 @@ std::int64_t round_key(double v) {
   if (r >= 9.2e18) return std::numeric_limits<std::int64_t>::max();
   if (r <= -9.2e18) return std::numeric_limits<std::int64_t>::min() + 1;
   return static_cast<std::int64_t>(r);
-}
-
-/// Hex corner triples for the scaled Jacobian (as Verdict: each corner with its three edges, in an
-/// order that gives a positive determinant for a valid hex).
-constexpr int kCorners[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
-                                {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
-
-double normalized_det(const Vec3& a, const Vec3& b, const Vec3& c) {
-  const double den = a.norm() * b.norm() * c.norm();
-  return den > 0 ? a.dot(b.cross(c)) / den : -1.0;
-}
-
-/// Verdict-style scaled Jacobian of one hex: the minimum over the 8 corners and the centre.
-double hex_scaled_jacobian(const std::array<Vec3, 8>& p) {
-  double out = std::numeric_limits<double>::infinity();
-  for (const auto& c : kCorners) out = std::min(out, normalized_det(p[c[1]] - p[c[0]], p[c[2]] - p[c[0]], p[c[3]] - p[c[0]]));
-  const Vec3 x1 = (p[1] - p[0]) + (p[2] - p[3]) + (p[5] - p[4]) + (p[6] - p[7]);
-  const Vec3 x2 = (p[3] - p[0]) + (p[2] - p[1]) + (p[7] - p[4]) + (p[6] - p[5]);
-  const Vec3 x3 = (p[4] - p[0]) + (p[5] - p[1]) + (p[6] - p[2]) + (p[7] - p[3]);
-  return std::min(out, normalized_det(x1, x2, x3));
 }
 
 // ------------------------------------------------------------------------------------------------

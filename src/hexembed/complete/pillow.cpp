@@ -1,0 +1,260 @@
+#include "hexembed/complete/pillow.hpp"
+
+#include "hexembed/complete/adjacency.hpp"
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <unordered_map>
+
+namespace hexembed {
+
+PillowReport pillow_surfaces(HexMesh& mesh, const PillowOptions& options) {
+  validate_arrays(mesh);
+  PillowReport report;
+  const MeshTopology& topo = mesh.topology;
+  const Index nvol = topo.num_volumes();
+  const auto old_hexes = static_cast<std::size_t>(mesh.num_hexes());
+  report_progress(options.progress, "pillow", 0.0);
+
+  // Step 1: per volume, the quads that bound it and on which side (inner: the quad's normal points
+  // out of the volume).
+  struct Side {
+    Index quad;
+    bool inner;
+  };
+  std::vector<std::vector<Side>> sides(static_cast<std::size_t>(nvol));
+  for (std::size_t q = 0; q < mesh.quads.size(); ++q) {
+    const auto sv = topo.surface_volumes[static_cast<std::size_t>(mesh.quad_surface[q])];
+    if (sv[0] != kNone) sides[static_cast<std::size_t>(sv[0])].push_back({static_cast<Index>(q), true});
+    if (sv[1] != kNone && sv[1] != sv[0]) sides[static_cast<std::size_t>(sv[1])].push_back({static_cast<Index>(q), false});
+  }
+
+  for (Index v = 0; v < nvol; ++v) {
+    report_progress(options.progress, "pillow", static_cast<double>(v) / std::max<Index>(nvol, 1));
+    const auto& vs = sides[static_cast<std::size_t>(v)];
+    if (vs.empty()) continue;
+    // Step 2: the copies of v's boundary nodes, in node order.
+    std::vector<Index> boundary;
+    for (const Side& s : vs)
+      for (Index n : mesh.quads[static_cast<std::size_t>(s.quad)]) boundary.push_back(n);
+    std::sort(boundary.begin(), boundary.end());
+    boundary.erase(std::unique(boundary.begin(), boundary.end()), boundary.end());
+    std::unordered_map<Index, Index> copy;  // lookups only
+    copy.reserve(boundary.size());
+    for (Index n : boundary) {
+      const auto c = static_cast<Index>(mesh.nodes.size());
+      mesh.nodes.push_back(mesh.nodes[static_cast<std::size_t>(n)]);
+      mesh.node_owner.push_back({Dim::Volume, v});
+      copy.emplace(n, c);
+    }
+    report.new_nodes += static_cast<Index>(boundary.size());
+    // Step 3: v's old hexes move onto the copies.
+    for (std::size_t h = 0; h < old_hexes; ++h) {
+      if (mesh.hex_volume[h] != v) continue;
+      for (Index& n : mesh.hexes[h]) {
+        auto it = copy.find(n);
+        if (it != copy.end()) n = it->second;
+      }
+    }
+    // Step 4: one new hex per side, the copies as its bottom face and the quad as its top, with
+    // the bottom face's normal towards the top (VTK order).
+    for (const Side& s : vs) {
+      auto q = mesh.quads[static_cast<std::size_t>(s.quad)];
+      if (!s.inner) std::swap(q[1], q[3]);  // the quad's normal points into v: turn it outwards
+      std::array<Index, 8> hex{};
+      for (std::size_t k = 0; k < 4; ++k) {
+        hex[k] = copy.at(q[k]);
+        hex[k + 4] = q[k];
+      }
+      mesh.hexes.push_back(hex);
+      mesh.hex_volume.push_back(v);
+      ++report.new_hexes;
+    }
+  }
+  report_progress(options.progress, "pillow", 1.0);
+  return report;
+}
+
+namespace {
+
+using FaceKey = std::array<Index, 4>;
+
+FaceKey face_key(std::array<Index, 4> f) {
+  std::sort(f.begin(), f.end());
+  return f;
+}
+
+std::uint64_t edge_key(Index a, Index b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+}  // namespace
+
+bool quad_folds_on_curve(const HexMesh& mesh, Index q) {
+  const auto& quad = mesh.quads[static_cast<std::size_t>(q)];
+  std::array<Index, 4> on{kNone, kNone, kNone, kNone};  // the curve of each edge of the quad
+  for (std::size_t l = 0; l < mesh.lines.size(); ++l) {
+    const std::uint64_t k = edge_key(mesh.lines[l][0], mesh.lines[l][1]);
+    for (std::size_t e = 0; e < 4; ++e)
+      if (edge_key(quad[e], quad[(e + 1) % 4]) == k) on[e] = mesh.line_curve[l];
+  }
+  for (std::size_t k = 0; k < 4; ++k)
+    if (on[k] != kNone && on[k] == on[(k + 1) % 4]) return true;
+  return false;
+}
+
+PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* surfaces) {
+  validate_arrays(mesh);
+  PillowReport report;
+  Index pillowed = 0;
+  const MeshTopology& topo = mesh.topology;
+  report_progress(options.progress, "pillow curves", 0.0);
+
+  // Step 1: which surfaces fold: a quad with two consecutive edges on one curve.
+  std::unordered_map<std::uint64_t, Index> curve_of_edge;
+  for (std::size_t l = 0; l < mesh.lines.size(); ++l)
+    curve_of_edge.emplace(edge_key(mesh.lines[l][0], mesh.lines[l][1]), mesh.line_curve[l]);
+  auto edge_curve = [&](Index a, Index b) {
+    auto it = curve_of_edge.find(edge_key(a, b));
+    return it == curve_of_edge.end() ? kNone : it->second;
+  };
+  std::vector<std::vector<Index>> quads_of(static_cast<std::size_t>(topo.num_surfaces()));
+  for (std::size_t q = 0; q < mesh.quads.size(); ++q)
+    quads_of[static_cast<std::size_t>(mesh.quad_surface[q])].push_back(static_cast<Index>(q));
+  std::vector<bool> folds(static_cast<std::size_t>(topo.num_surfaces()), false);
+  for (std::size_t q = 0; q < mesh.quads.size(); ++q) {
+    const auto& quad = mesh.quads[q];
+    for (std::size_t k = 0; k < 4; ++k) {
+      const Index c0 = edge_curve(quad[k], quad[(k + 1) % 4]);
+      const Index c1 = edge_curve(quad[(k + 1) % 4], quad[(k + 2) % 4]);
+      if (c0 != kNone && c0 == c1) folds[static_cast<std::size_t>(mesh.quad_surface[q])] = true;
+    }
+  }
+
+  // Step 2: the shrink sets, found before anything changes (the layers are disjoint): per surface
+  // and side (volume), the hexes with a face on one of its quads.
+  const Csr hexes_of = node_hexes(mesh);
+  struct Layer {
+    Index surface;
+    Index volume;
+    std::vector<Index> hexes;
+  };
+  std::vector<Layer> layers;
+  for (Index s = 0; s < topo.num_surfaces(); ++s) {
+    if (!folds[static_cast<std::size_t>(s)]) continue;
+    std::map<Index, std::vector<Index>> by_volume;  // volume -> hexes
+    for (Index q : quads_of[static_cast<std::size_t>(s)]) {
+      const FaceKey qk = face_key(mesh.quads[static_cast<std::size_t>(q)]);
+      for (Index h : hexes_of.row(mesh.quads[static_cast<std::size_t>(q)][0])) {
+        const auto& hex = mesh.hexes[static_cast<std::size_t>(h)];
+        for (const auto& f : kHexFaces) {
+          if (face_key({hex[static_cast<std::size_t>(f[0])], hex[static_cast<std::size_t>(f[1])],
+                        hex[static_cast<std::size_t>(f[2])], hex[static_cast<std::size_t>(f[3])]}) == qk)
+            by_volume[mesh.hex_volume[static_cast<std::size_t>(h)]].push_back(h);
+        }
+      }
+    }
+    for (auto& [v, hs] : by_volume) {
+      std::sort(hs.begin(), hs.end());
+      hs.erase(std::unique(hs.begin(), hs.end()), hs.end());
+      layers.push_back({s, v, std::move(hs)});
+    }
+  }
+
+  // Step 3: one sheet per layer.
+  for (std::size_t li = 0; li < layers.size(); ++li) {
+    report_progress(options.progress, "pillow curves", static_cast<double>(li) / static_cast<double>(layers.size()));
+    const Layer& L = layers[li];
+    const Index s = L.surface;
+    const Index v = L.volume;
+    const bool inner = topo.surface_volumes[static_cast<std::size_t>(s)][0] == v;
+    // The surface's quads (top faces, not in the sheet) and the rim: nodes of its quads.
+    std::set<FaceKey> tops;
+    std::set<Index> rim_nodes;
+    std::map<std::uint64_t, int> quad_edge_count;
+    for (Index q : quads_of[static_cast<std::size_t>(s)]) {
+      const auto& quad = mesh.quads[static_cast<std::size_t>(q)];
+      tops.insert(face_key(quad));
+      for (std::size_t k = 0; k < 4; ++k) {
+        rim_nodes.insert(quad[k]);
+        ++quad_edge_count[edge_key(quad[k], quad[(k + 1) % 4])];
+      }
+    }
+    // Faces of the layer: those met twice are inside it; the rest, minus the tops, are the sheet.
+    std::map<FaceKey, int> count;
+    for (Index h : L.hexes) {
+      const auto& hex = mesh.hexes[static_cast<std::size_t>(h)];
+      for (const auto& f : kHexFaces)
+        ++count[face_key({hex[static_cast<std::size_t>(f[0])], hex[static_cast<std::size_t>(f[1])],
+                          hex[static_cast<std::size_t>(f[2])], hex[static_cast<std::size_t>(f[3])]})];
+    }
+    std::vector<std::array<Index, 4>> sheet;  // oriented out of the layer
+    for (Index h : L.hexes) {
+      const auto& hex = mesh.hexes[static_cast<std::size_t>(h)];
+      for (const auto& f : kHexFaces) {
+        const std::array<Index, 4> face{hex[static_cast<std::size_t>(f[0])], hex[static_cast<std::size_t>(f[1])],
+                                        hex[static_cast<std::size_t>(f[2])], hex[static_cast<std::size_t>(f[3])]};
+        const FaceKey k = face_key(face);
+        if (count[k] == 1 && !tops.count(k)) sheet.push_back(face);
+      }
+    }
+    if (sheet.empty()) continue;
+    // Copies of the sheet's nodes: rim nodes become the surface's, the others interior.
+    std::map<Index, Index> copy;
+    for (const auto& f : sheet)
+      for (Index n : f) copy.emplace(n, kNone);
+    for (auto& [n, c] : copy) {
+      c = static_cast<Index>(mesh.nodes.size());
+      mesh.nodes.push_back(mesh.nodes[static_cast<std::size_t>(n)]);
+      mesh.node_owner.push_back(rim_nodes.count(n) ? EntityRef{Dim::Surface, s} : EntityRef{Dim::Volume, v});
+    }
+    report.new_nodes += static_cast<Index>(copy.size());
+    // The layer and the surface's quads move onto the copies.
+    for (Index h : L.hexes)
+      for (Index& n : mesh.hexes[static_cast<std::size_t>(h)]) {
+        auto it = copy.find(n);
+        if (it != copy.end()) n = it->second;
+      }
+    for (Index q : quads_of[static_cast<std::size_t>(s)])
+      for (Index& n : mesh.quads[static_cast<std::size_t>(q)]) {
+        auto it = copy.find(n);
+        if (it != copy.end()) n = it->second;
+      }
+    // New hexes between each sheet face and its copy; their side faces on the rim's curve edges
+    // (edges of exactly one quad of the surface) are new quads of the surface.
+    for (const auto& f : sheet) {
+      std::array<Index, 8> hex{};
+      for (std::size_t k = 0; k < 4; ++k) {
+        hex[k] = copy.at(f[k]);
+        hex[k + 4] = f[k];
+      }
+      mesh.hexes.push_back(hex);
+      mesh.hex_volume.push_back(v);
+      ++report.new_hexes;
+      for (std::size_t k = 0; k < 4; ++k) {
+        const Index a = f[k], b = f[(k + 1) % 4];
+        if (!rim_nodes.count(a) || !rim_nodes.count(b)) continue;
+        auto it = quad_edge_count.find(edge_key(a, b));
+        if (it == quad_edge_count.end() || it->second != 1) continue;
+        // The side face (a, b, b*, a*) of the new hex, oriented out of it (kHexFaces order).
+        for (const auto& hf : kHexFaces) {
+          const std::array<Index, 4> face{hex[static_cast<std::size_t>(hf[0])], hex[static_cast<std::size_t>(hf[1])],
+                                          hex[static_cast<std::size_t>(hf[2])], hex[static_cast<std::size_t>(hf[3])]};
+          if (face_key(face) != face_key({a, b, copy.at(b), copy.at(a)})) continue;
+          std::array<Index, 4> quad = face;
+          if (!inner) std::swap(quad[1], quad[3]);
+          mesh.quads.push_back(quad);
+          mesh.quad_surface.push_back(s);
+        }
+      }
+    }
+    ++pillowed;
+  }
+  if (surfaces) *surfaces = pillowed;
+  report_progress(options.progress, "pillow curves", 1.0);
+  return report;
+}
+
+}  // namespace hexembed

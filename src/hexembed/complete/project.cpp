@@ -1,0 +1,186 @@
+#include "hexembed/complete/project.hpp"
+
+#include "hexembed/brep/finalize.hpp"
+#include "hexembed/complete/adjacency.hpp"
+#include "hexembed/core/errors.hpp"
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <map>
+
+namespace hexembed {
+
+Vec3 curve_point_at(const BRep& brep, CurveId c, double s) {
+  const auto& pts = brep.curves[static_cast<std::size_t>(c)].points;
+  auto at = [&](std::size_t i) { return brep.points[static_cast<std::size_t>(pts[i])]; };
+  if (s <= 0.0) return at(0);
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const double l = (at(i) - at(i - 1)).norm();
+    if (s <= l && l > 0) return at(i - 1) + (s / l) * (at(i) - at(i - 1));
+    s -= l;
+  }
+  return at(pts.size() - 1);
+}
+
+namespace {
+
+/// The nodes of curve c's lines in chain order from `start` (size = edges + 1; a cycle repeats its
+/// first node last), or empty when they do not form one chain through `start`.
+std::vector<Index> chain_from(const std::vector<std::array<Index, 2>>& lines, Index start, Index second) {
+  std::map<Index, std::vector<Index>> nb;
+  for (const auto& l : lines) {
+    nb[l[0]].push_back(l[1]);
+    nb[l[1]].push_back(l[0]);
+  }
+  for (const auto& [n, list] : nb)
+    if (list.size() > 2) return {};
+  if (!nb.count(start)) return {};
+  std::vector<Index> out{start};
+  Index prev = kNone, cur = start;
+  for (std::size_t step = 0; step < lines.size(); ++step) {
+    const auto& list = nb[cur];
+    Index next = kNone;
+    if (prev == kNone) {
+      next = second != kNone ? second : list[0];
+      if (std::find(list.begin(), list.end(), next) == list.end()) return {};
+    } else {
+      for (Index x : list)
+        if (x != prev) next = x;
+      if (list.size() == 2 && list[0] == list[1]) next = list[0];
+    }
+    if (next == kNone) return {};
+    out.push_back(next);
+    prev = cur;
+    cur = next;
+  }
+  return out.size() == lines.size() + 1 ? out : std::vector<Index>{};
+}
+
+}  // namespace
+
+ProjectReport project_boundary(const BRepQuery& query, HexMesh& mesh, const ProjectOptions& options) {
+  const BRep& brep = query.brep();
+  const MeshTopology& topo = mesh.topology;
+  if (topo.num_vertices != brep.num_vertices() || topo.num_curves() != brep.num_curves() ||
+      topo.num_surfaces() != brep.num_surfaces()) {
+    throw InvalidInput(fmt::format("project_boundary: the mesh refers to {}/{}/{} vertices/curves/surfaces, the B-Rep "
+                                   "has {}/{}/{}",
+                                   topo.num_vertices, topo.num_curves(), topo.num_surfaces(), brep.num_vertices(),
+                                   brep.num_curves(), brep.num_surfaces()));
+  }
+  ProjectReport report;
+  const auto nn = static_cast<std::size_t>(mesh.num_nodes());
+  report_progress(options.progress, "project", 0.0);
+
+  // Step 1: vertex nodes onto their vertices.
+  for (VertexId v = 0; v < brep.num_vertices(); ++v) {
+    const Index n = mesh.vertex_node[static_cast<std::size_t>(v)];
+    if (n == kNone) continue;
+    const Vec3 p = brep.vertex_point(v);
+    report.max_vertex_move = std::max(report.max_vertex_move, (mesh.nodes[static_cast<std::size_t>(n)] - p).norm());
+    mesh.nodes[static_cast<std::size_t>(n)] = p;
+  }
+
+  // Step 2: curve nodes at equal arc-length steps along their curve, in chain order.
+  std::vector<std::vector<std::array<Index, 2>>> curve_lines(static_cast<std::size_t>(brep.num_curves()));
+  for (std::size_t l = 0; l < mesh.lines.size(); ++l)
+    curve_lines[static_cast<std::size_t>(mesh.line_curve[l])].push_back(mesh.lines[l]);
+  for (CurveId c = 0; c < brep.num_curves(); ++c) {
+    const auto& lines = curve_lines[static_cast<std::size_t>(c)];
+    if (lines.empty()) continue;
+    const Curve& cu = brep.curves[static_cast<std::size_t>(c)];
+    const Vec3 p0 = brep.points[static_cast<std::size_t>(cu.points[0])];
+    const Vec3 p1 = brep.points[static_cast<std::size_t>(cu.points[1])];
+    Index start = cu.start != kNone ? mesh.vertex_node[static_cast<std::size_t>(cu.start)] : kNone;
+    if (start == kNone) {  // a closed curve without a vertex: the chain node nearest its first point
+      double best = 1e300;
+      for (const auto& l : lines)
+        for (Index n : l) {
+          const double d = (mesh.nodes[static_cast<std::size_t>(n)] - p0).squaredNorm();
+          if (d < best || (d == best && n < start)) best = d, start = n;
+        }
+    }
+    Index second = kNone;
+    if (cu.closed()) {  // both neighbours of the start are candidates: follow the curve's direction
+      double best = -1e300;
+      for (const auto& l : lines) {
+        const Index other = l[0] == start ? l[1] : l[1] == start ? l[0] : kNone;
+        if (other == kNone) continue;
+        const double d = (mesh.nodes[static_cast<std::size_t>(other)] - mesh.nodes[static_cast<std::size_t>(start)]).dot(p1 - p0);
+        if (d > best || (d == best && other < second)) best = d, second = other;
+      }
+    }
+    const std::vector<Index> chain = chain_from(lines, start, second);
+    if (chain.empty() || (!cu.closed() && cu.end != kNone && chain.back() != mesh.vertex_node[static_cast<std::size_t>(cu.end)])) {
+      report.notes.push_back(fmt::format("curve {}: its mesh lines are not one chain between its vertices; not projected", c));
+      continue;
+    }
+    const double len = curve_length(brep, c);
+    const double edges = static_cast<double>(chain.size() - 1);
+    for (std::size_t k = 1; k + 1 < chain.size(); ++k) {
+      const Index n = chain[k];
+      if (mesh.node_owner[static_cast<std::size_t>(n)].dim != Dim::Curve) continue;
+      const Vec3 p = curve_point_at(brep, c, len * static_cast<double>(k) / edges);
+      report.max_curve_move = std::max(report.max_curve_move, (mesh.nodes[static_cast<std::size_t>(n)] - p).norm());
+      mesh.nodes[static_cast<std::size_t>(n)] = p;
+    }
+    if (cu.closed() && cu.start == kNone && mesh.node_owner[static_cast<std::size_t>(start)].dim == Dim::Curve) {
+      mesh.nodes[static_cast<std::size_t>(start)] = p0;
+    }
+  }
+  report_progress(options.progress, "project", 0.3);
+
+  // Step 3: surface nodes onto their surfaces, then relaxed on them (Jacobi rounds: the mean of the
+  // quad neighbours, projected back).
+  std::vector<Index> surface_nodes;
+  for (std::size_t n = 0; n < nn; ++n)
+    if (mesh.node_owner[n].dim == Dim::Surface) surface_nodes.push_back(static_cast<Index>(n));
+  std::vector<double> moved(surface_nodes.size(), 0.0);
+  tbb::parallel_for(std::size_t{0}, surface_nodes.size(), [&](std::size_t i) {
+    const auto n = static_cast<std::size_t>(surface_nodes[i]);
+    const SurfacePoint sp = query.closest_on_surface(mesh.node_owner[n].id, mesh.nodes[n]);
+    moved[i] = sp.distance;
+    mesh.nodes[n] = sp.point;
+  });
+  for (double d : moved) report.max_surface_move = std::max(report.max_surface_move, d);
+  const Csr quad_nb = node_quad_neighbours(mesh);
+  std::vector<Vec3> next(surface_nodes.size());
+  for (int it = 0; it < options.surface_relax_iterations; ++it) {
+    tbb::parallel_for(std::size_t{0}, surface_nodes.size(), [&](std::size_t i) {
+      const Index n = surface_nodes[i];
+      const auto row = quad_nb.row(n);
+      Vec3 mean = Vec3::Zero();
+      for (Index m : row) mean += mesh.nodes[static_cast<std::size_t>(m)];
+      if (row.empty()) {
+        next[i] = mesh.nodes[static_cast<std::size_t>(n)];
+        return;
+      }
+      mean /= static_cast<double>(row.size());
+      next[i] = query.closest_on_surface(mesh.node_owner[static_cast<std::size_t>(n)].id, mean).point;
+    });
+    for (std::size_t i = 0; i < surface_nodes.size(); ++i) mesh.nodes[static_cast<std::size_t>(surface_nodes[i])] = next[i];
+  }
+  report_progress(options.progress, "project", 0.7);
+
+  // Step 4: interior nodes relaxed (Jacobi rounds of the Laplacian over hex edges).
+  std::vector<Index> inner;
+  for (std::size_t n = 0; n < nn; ++n)
+    if (mesh.node_owner[n].dim == Dim::Volume) inner.push_back(static_cast<Index>(n));
+  const Csr edge_nb = node_edge_neighbours(mesh);
+  std::vector<Vec3> inner_next(inner.size());
+  for (int it = 0; it < options.volume_relax_iterations; ++it) {
+    tbb::parallel_for(std::size_t{0}, inner.size(), [&](std::size_t i) {
+      const auto row = edge_nb.row(inner[i]);
+      Vec3 mean = Vec3::Zero();
+      for (Index m : row) mean += mesh.nodes[static_cast<std::size_t>(m)];
+      inner_next[i] = row.empty() ? mesh.nodes[static_cast<std::size_t>(inner[i])] : Vec3(mean / static_cast<double>(row.size()));
+    });
+    for (std::size_t i = 0; i < inner.size(); ++i) mesh.nodes[static_cast<std::size_t>(inner[i])] = inner_next[i];
+  }
+  report_progress(options.progress, "project", 1.0);
+  return report;
+}
+
+}  // namespace hexembed

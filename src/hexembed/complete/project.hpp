@@ -1,0 +1,45 @@
+#pragma once
+/// @file project.hpp
+/// Projection of the owned nodes onto their geometry (paper section 5): vertex nodes onto their
+/// vertices, curve nodes onto their curves spread evenly by arc length, surface nodes onto their
+/// surfaces and relaxed on them; interior nodes relaxed after.
+
+#include "hexembed/brep/query.hpp"
+#include "hexembed/core/progress.hpp"
+#include "hexembed/mesh/hex_mesh.hpp"
+
+#include <string>
+#include <vector>
+
+namespace hexembed {
+
+/// Options of `project_boundary`.
+struct ProjectOptions {
+  /// Jacobi rounds of "move to the mean of the quad neighbours, project back" for surface nodes.
+  int surface_relax_iterations = 8;
+  /// Jacobi rounds of Laplacian relaxation (mean of the hex-edge neighbours) for interior nodes.
+  int volume_relax_iterations = 10;
+  ProgressFn progress;
+};
+
+/// What `project_boundary` did (distances in model units).
+struct ProjectReport {
+  double max_vertex_move = 0.0;   ///< largest move of a vertex node
+  double max_curve_move = 0.0;    ///< largest move of a curve node
+  double max_surface_move = 0.0;  ///< largest move of a surface node (first projection)
+  std::vector<std::string> notes;  ///< curves whose lines are not one chain (left where they are)
+};
+
+/// Moves the nodes of `mesh` onto the B-Rep `query.brep()`: `mesh.topology` must have been made
+/// from that B-Rep (same ids, as `mesh_from_embedding` does). A curve's nodes are placed, in chain
+/// order from its start vertex (or, for a closed curve without one, from the node nearest its
+/// first point, in its direction), at equal arc-length steps along the curve's polyline. Surface
+/// nodes go to the closest point of their own surface's facets. Results do not depend on thread
+/// count. Throws InvalidInput when the mesh's entity counts differ from the B-Rep's.
+ProjectReport project_boundary(const BRepQuery& query, HexMesh& mesh, const ProjectOptions& options = {});
+
+/// The point at arc length `s` (model units, clamped to the curve) along curve c's polyline (its
+/// length is `curve_length` of brep/finalize.hpp).
+Vec3 curve_point_at(const BRep& brep, CurveId c, double s);
+
+}  // namespace hexembed
