@@ -4,7 +4,7 @@
 #   scripts/acceptance.sh [--method M] [--stage base|final] [--cells "20 40 80"|auto] [--extra "--align"] MODEL...
 # The final stage is judged with --min-sj 0.2 --max-dist-cells 0.05 (the completion acceptance);
 # with it the table also gives the min and mean scaled Jacobian hexcheck measured.
-# Needs build/hexembed and /usr/bin/python3 with gmsh, numpy, scipy.
+# Needs build/hexembed (or $HEXEMBED) and /usr/bin/python3 with gmsh, numpy, scipy.
 set -u
 cd "$(dirname "$0")/.."
 method=embed
@@ -30,7 +30,7 @@ for model in "$@"; do
     args=(mesh "$model" -o "$out/m.msh" --method "$method" --stage "$stage" --write-failed -q)
     [ "$n" != auto ] && args+=(--cells "$n")
     start=$(date +%s.%N)
-    ./build/hexembed "${args[@]}" $extra >"$out/log" 2>&1
+    "${HEXEMBED:-./build/hexembed}" "${args[@]}" $extra >"$out/log" 2>&1
     rc=$?
     secs=$(echo "$(date +%s.%N) - $start" | bc)
     if [ -f "$out/m.msh" ]; then

@@ -23,6 +23,7 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -186,6 +187,17 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   report.begin("write");
   WriteOptions wo;
   wo.msh.binary = cmd.binary;
+  {
+    // Quality arrays for ParaView; an inverted hex's infinite condition number is written as 1e30.
+    auto finite = [](std::vector<double> v) {
+      for (double& x : v)
+        if (!std::isfinite(x)) x = 1e30;
+      return v;
+    };
+    wo.vtu.hex_arrays = {{"scaled_jacobian", quality.scaled_jacobian},
+                         {"condition", finite(quality.condition)},
+                         {"edge_ratio", finite(quality.edge_ratio)}};
+  }
   if (!failed || cmd.write_failed)
     for (const auto& out : cmd.outputs) write_mesh(mesh, out, wo);
 

@@ -9,6 +9,28 @@
 
 namespace hexembed {
 
+namespace {
+
+/// Where the copy of boundary node n for volume v starts: a quarter of the way from n to the mean
+/// centre of v's hexes at n (among the first `hex_limit` hexes), so that the sheet has thickness.
+Vec3 inward(const HexMesh& mesh, const Csr& hexes_of, Index n, Index v, std::size_t hex_limit) {
+  const Vec3 p = mesh.nodes[static_cast<std::size_t>(n)];
+  Vec3 centre = Vec3::Zero();
+  int count = 0;
+  if (n < hexes_of.rows()) {
+    for (Index h : hexes_of.row(n)) {
+      if (static_cast<std::size_t>(h) >= hex_limit || mesh.hex_volume[static_cast<std::size_t>(h)] != v) continue;
+      Vec3 c = Vec3::Zero();
+      for (Index k : mesh.hexes[static_cast<std::size_t>(h)]) c += mesh.nodes[static_cast<std::size_t>(k)];
+      centre += c / 8.0;
+      ++count;
+    }
+  }
+  return count == 0 ? p : Vec3(p + 0.25 * (centre / count - p));
+}
+
+}  // namespace
+
 PillowReport pillow_surfaces(HexMesh& mesh, const PillowOptions& options) {
   validate_arrays(mesh);
   PillowReport report;
@@ -30,6 +52,7 @@ PillowReport pillow_surfaces(HexMesh& mesh, const PillowOptions& options) {
     if (sv[1] != kNone && sv[1] != sv[0]) sides[static_cast<std::size_t>(sv[1])].push_back({static_cast<Index>(q), false});
   }
 
+  const Csr hexes_of = node_hexes(mesh);  // of the old hexes (new ones are appended after them)
   for (Index v = 0; v < nvol; ++v) {
     report_progress(options.progress, "pillow", static_cast<double>(v) / std::max<Index>(nvol, 1));
     const auto& vs = sides[static_cast<std::size_t>(v)];
@@ -44,7 +67,7 @@ PillowReport pillow_surfaces(HexMesh& mesh, const PillowOptions& options) {
     copy.reserve(boundary.size());
     for (Index n : boundary) {
       const auto c = static_cast<Index>(mesh.nodes.size());
-      mesh.nodes.push_back(mesh.nodes[static_cast<std::size_t>(n)]);
+      mesh.nodes.push_back(inward(mesh, hexes_of, n, v, old_hexes));
       mesh.node_owner.push_back({Dim::Volume, v});
       copy.emplace(n, c);
     }
@@ -140,26 +163,51 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
     Index surface;
     Index volume;
     std::vector<Index> hexes;
+    std::vector<Index> tops;  ///< the surface's quads on top of `hexes`
+  };
+  // A convex corner quad (two edges on two curves, meeting at a vertex node) stays out of the
+  // layer: the sheet goes around it, and the vertex keeps one hex per surface instead of two.
+  std::vector<char> is_vertex_node(mesh.nodes.size(), 0);
+  for (Index n : mesh.vertex_node)
+    if (n != kNone) is_vertex_node[static_cast<std::size_t>(n)] = 1;
+  auto corner_quad = [&](Index q) {
+    const auto& quad = mesh.quads[static_cast<std::size_t>(q)];
+    for (std::size_t k = 0; k < 4; ++k) {
+      const Index c0 = edge_curve(quad[(k + 3) % 4], quad[k]);
+      const Index c1 = edge_curve(quad[k], quad[(k + 1) % 4]);
+      if (is_vertex_node[static_cast<std::size_t>(quad[k])] && c0 != kNone && c1 != kNone && c0 != c1 &&
+          edge_curve(quad[(k + 1) % 4], quad[(k + 2) % 4]) == kNone &&
+          edge_curve(quad[(k + 2) % 4], quad[(k + 3) % 4]) == kNone)
+        return true;
+    }
+    return false;
   };
   std::vector<Layer> layers;
   for (Index s = 0; s < topo.num_surfaces(); ++s) {
     if (!folds[static_cast<std::size_t>(s)]) continue;
-    std::map<Index, std::vector<Index>> by_volume;  // volume -> hexes
+    std::map<Index, std::pair<std::vector<Index>, std::vector<Index>>> by_volume;  // volume -> hexes, tops
     for (Index q : quads_of[static_cast<std::size_t>(s)]) {
+      if (corner_quad(q)) continue;
       const FaceKey qk = face_key(mesh.quads[static_cast<std::size_t>(q)]);
       for (Index h : hexes_of.row(mesh.quads[static_cast<std::size_t>(q)][0])) {
         const auto& hex = mesh.hexes[static_cast<std::size_t>(h)];
         for (const auto& f : kHexFaces) {
           if (face_key({hex[static_cast<std::size_t>(f[0])], hex[static_cast<std::size_t>(f[1])],
-                        hex[static_cast<std::size_t>(f[2])], hex[static_cast<std::size_t>(f[3])]}) == qk)
-            by_volume[mesh.hex_volume[static_cast<std::size_t>(h)]].push_back(h);
+                        hex[static_cast<std::size_t>(f[2])], hex[static_cast<std::size_t>(f[3])]}) == qk) {
+            auto& [hs, ts] = by_volume[mesh.hex_volume[static_cast<std::size_t>(h)]];
+            hs.push_back(h);
+            ts.push_back(q);
+          }
         }
       }
     }
-    for (auto& [v, hs] : by_volume) {
+    for (auto& [v, ht] : by_volume) {
+      auto& [hs, ts] = ht;
       std::sort(hs.begin(), hs.end());
       hs.erase(std::unique(hs.begin(), hs.end()), hs.end());
-      layers.push_back({s, v, std::move(hs)});
+      std::sort(ts.begin(), ts.end());
+      ts.erase(std::unique(ts.begin(), ts.end()), ts.end());
+      layers.push_back({s, v, std::move(hs), std::move(ts)});
     }
   }
 
@@ -170,11 +218,11 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
     const Index s = L.surface;
     const Index v = L.volume;
     const bool inner = topo.surface_volumes[static_cast<std::size_t>(s)][0] == v;
-    // The surface's quads (top faces, not in the sheet) and the rim: nodes of its quads.
+    // The layer's top quads (not in the sheet), their nodes and how often each of their edges occurs.
     std::set<FaceKey> tops;
     std::set<Index> rim_nodes;
     std::map<std::uint64_t, int> quad_edge_count;
-    for (Index q : quads_of[static_cast<std::size_t>(s)]) {
+    for (Index q : L.tops) {
       const auto& quad = mesh.quads[static_cast<std::size_t>(q)];
       tops.insert(face_key(quad));
       for (std::size_t k = 0; k < 4; ++k) {
@@ -205,9 +253,21 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
     std::map<Index, Index> copy;
     for (const auto& f : sheet)
       for (Index n : f) copy.emplace(n, kNone);
+    std::map<Index, std::pair<Vec3, int>> layer_centre;  // node -> sum of layer hex centres at it, count
+    for (Index h : L.hexes) {
+      Vec3 c = Vec3::Zero();
+      for (Index k : mesh.hexes[static_cast<std::size_t>(h)]) c += mesh.nodes[static_cast<std::size_t>(k)];
+      for (Index k : mesh.hexes[static_cast<std::size_t>(h)]) {
+        auto it = layer_centre.try_emplace(k, Vec3::Zero(), 0).first;
+        it->second.first += c / 8.0;
+        ++it->second.second;
+      }
+    }
     for (auto& [n, c] : copy) {
       c = static_cast<Index>(mesh.nodes.size());
-      mesh.nodes.push_back(mesh.nodes[static_cast<std::size_t>(n)]);
+      const Vec3 p = mesh.nodes[static_cast<std::size_t>(n)];
+      auto it = layer_centre.find(n);
+      mesh.nodes.push_back(it == layer_centre.end() ? p : Vec3(p + 0.25 * (it->second.first / it->second.second - p)));
       mesh.node_owner.push_back(rim_nodes.count(n) ? EntityRef{Dim::Surface, s} : EntityRef{Dim::Volume, v});
     }
     report.new_nodes += static_cast<Index>(copy.size());
@@ -217,13 +277,13 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
         auto it = copy.find(n);
         if (it != copy.end()) n = it->second;
       }
-    for (Index q : quads_of[static_cast<std::size_t>(s)])
+    for (Index q : L.tops)
       for (Index& n : mesh.quads[static_cast<std::size_t>(q)]) {
         auto it = copy.find(n);
         if (it != copy.end()) n = it->second;
       }
     // New hexes between each sheet face and its copy; their side faces on the rim's curve edges
-    // (edges of exactly one quad of the surface) are new quads of the surface.
+    // (edges of exactly one top quad of the layer) are new quads of the surface.
     for (const auto& f : sheet) {
       std::array<Index, 8> hex{};
       for (std::size_t k = 0; k < 4; ++k) {

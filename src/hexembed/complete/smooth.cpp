@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace hexembed {
@@ -50,19 +51,32 @@ class NodeOptimiser {
   NodeOptimiser(const BRepQuery& q, const HexMesh& m, const Csr& hexes_of, const Csr& edge_nb, int rounds)
       : q_(q), m_(m), hexes_of_(hexes_of), edge_nb_(edge_nb), rounds_(rounds) {}
 
+  /// Untangling phase: the smallest unnormalised corner determinant comes first in comparisons
+  /// (maximising it untangles; the normalised value saturates at -1 and cannot).
+  void set_untangle(bool on) { untangle_ = on; }
+
   /// The quality around node n with n at x: the worst and the mean of the values that depend on
   /// n (in each hex at n: the corners at n and at its three edge neighbours, and the centre).
   struct Score {
+    double tangle = 1e300;  ///< untangling: the smallest corner determinant (unnormalised, / L^3)
     double worst = 2.0;
     double mean = 0.0;
-    /// Better: a higher worst value, or the same worst value and a higher mean.
+    bool untangle = false;  ///< compare the tangle first (the untangling phase)
+    /// Better: (when untangling: less tangled, else) a higher worst value, else the same worst
+    /// value and a higher mean.
     [[nodiscard]] bool better_than(const Score& o) const {
+      if (untangle && tangle > o.tangle + 1e-12) return true;
+      if (untangle && tangle < o.tangle - 1e-12) return false;
       return worst > o.worst + 1e-12 || (worst >= o.worst - 1e-12 && mean > o.mean + 1e-12);
     }
   };
-  Score objective(Index n, const Vec3& x) const {
+  /// `scale`: a length at the node (the unnormalised determinants are divided by its cube, so that
+  /// the untangling term does not saturate as the normalised one does at -1).
+  Score objective(Index n, const Vec3& x, double scale = 1.0) const {
     Score sc;
+    sc.untangle = untangle_;
     int count = 0;
+    const double inv = 1.0 / (scale * scale * scale);
     for (Index h : hexes_of_.row(n)) {
       auto p = hex_points(m_, h);
       int local = -1;
@@ -75,9 +89,14 @@ class NodeOptimiser {
         sc.worst = std::min(sc.worst, v);
         sc.mean += v;
         ++count;
+        if (untangle_) {
+          const Vec3& o = p[static_cast<std::size_t>(cc[0])];
+          const double det = (p[static_cast<std::size_t>(cc[1])] - o)
+                                 .dot((p[static_cast<std::size_t>(cc[2])] - o).cross(p[static_cast<std::size_t>(cc[3])] - o));
+          sc.tangle = std::min(sc.tangle, det * inv);
+        }
       }
-      const double centre = hex_scaled_jacobian(p);  // includes the centre (and bounds the corners)
-      sc.worst = std::min(sc.worst, centre);
+      sc.worst = std::min(sc.worst, hex_scaled_jacobian(p));  // the centre value (and the others)
     }
     if (count > 0) sc.mean /= count;
     return sc;
@@ -87,7 +106,6 @@ class NodeOptimiser {
   Vec3 optimise(Index n) const {
     const EntityRef owner = m_.node_owner[static_cast<std::size_t>(n)];
     Vec3 x = m_.nodes[static_cast<std::size_t>(n)];
-    Score f = objective(n, x);
     // The free directions and the projection back onto the node's entity.
     std::array<Vec3, 3> dirs{Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
     int ndirs = 3;
@@ -96,6 +114,9 @@ class NodeOptimiser {
       if (owner.dim == Dim::Curve) return q_.closest_on_curve(owner.id, p).point;
       return p;
     };
+    // Trial moves stay in the tangent plane (line) at the node; only the chosen position is
+    // projected onto the entity (one closest-point query per node instead of one per trial).
+    auto slide = [&](const Vec3& p) -> Vec3 { return p; };
     if (owner.dim == Dim::Surface) {
       const Vec3 nrm = q_.closest_on_surface(owner.id, x).normal;
       const Vec3 a = std::abs(nrm.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
@@ -117,33 +138,35 @@ class NodeOptimiser {
     if (nb.empty() || !(len > 0)) return x;
     len /= static_cast<double>(nb.size());
     mean /= static_cast<double>(nb.size());
+    Score f = objective(n, x, len);
     // First guess: the mean of the neighbours (Laplacian), projected.
     {
       const Vec3 y = project(mean);
-      const Score fy = objective(n, y);
+      const Score fy = objective(n, y, len);
       if (fy.better_than(f)) x = y, f = fy;
     }
     double step = len / 3.0;
     for (int r = 0; r < rounds_; ++r) {
       Vec3 best = x;
       Score fbest = f;
-      // The axis directions and the diagonals of the free directions (a pattern of 3^k - 1 moves).
-      const int total = ndirs == 3 ? 27 : ndirs == 2 ? 9 : 3;
-      for (int code = 0; code < total; ++code) {
-        Vec3 move = Vec3::Zero();
-        int c = code;
-        for (int d = 0; d < ndirs; ++d, c /= 3) move += static_cast<double>(c % 3 - 1) * dirs[static_cast<std::size_t>(d)];
-        if (move.squaredNorm() == 0.0) continue;
-        const Vec3 y = project(x + (step / move.norm()) * move);
-        const Score fy = objective(n, y);
-        if (fy.better_than(fbest)) best = y, fbest = fy;
-      }
+      for (int d = 0; d < ndirs; ++d)
+        for (double sign : {1.0, -1.0}) {
+          const Vec3 y = slide(x + sign * step * dirs[static_cast<std::size_t>(d)]);
+          const Score fy = objective(n, y, len);
+          if (fy.better_than(fbest)) best = y, fbest = fy;
+        }
       if (fbest.better_than(f)) {
         x = best;
         f = fbest;
       } else {
         step *= 0.5;
       }
+    }
+    if (owner.dim == Dim::Surface || owner.dim == Dim::Curve) {
+      // Back onto the entity; kept only if that is still better than where the node was.
+      const Vec3 y = project(x);
+      const Vec3 x0 = m_.nodes[static_cast<std::size_t>(n)];
+      return objective(n, y, len).better_than(objective(n, x0, len)) ? y : x0;
     }
     return x;
   }
@@ -154,6 +177,7 @@ class NodeOptimiser {
   const Csr& hexes_of_;
   const Csr& edge_nb_;
   int rounds_;
+  bool untangle_ = false;
 };
 
 }  // namespace
@@ -172,7 +196,7 @@ SmoothReport smooth_mesh(const BRepQuery& query, HexMesh& mesh, const SmoothOpti
   const Csr hexes_of = node_hexes(mesh);
   const Csr edge_nb = node_edge_neighbours(mesh);
   const std::vector<int> colour = colour_nodes(mesh, hexes_of, &report.colours);
-  const NodeOptimiser opt(query, mesh, hexes_of, edge_nb, options.node_rounds);
+  NodeOptimiser opt(query, mesh, hexes_of, edge_nb, options.node_rounds);
   std::vector<double> sj(nh);
   auto measure = [&] {
     tbb::parallel_for(std::size_t{0}, nh, [&](std::size_t h) { sj[h] = hex_scaled_jacobian(hex_points(mesh, static_cast<Index>(h))); });
@@ -182,11 +206,20 @@ SmoothReport smooth_mesh(const BRepQuery& query, HexMesh& mesh, const SmoothOpti
   double current_min = report.initial_min;
   double best_min = current_min;
   int stalled_sweeps = 0;
+  bool untangling = false, untangled_once = false;
+  std::int64_t fewest_inverted = std::numeric_limits<std::int64_t>::max();
+  // A tangled start untangles first (the negative determinants before the worst value).
+  if (current_min <= 0.0) {
+    untangling = true;
+    opt.set_untangle(true);
+  }
 
   // Step 2: sweeps over the nodes of the bad hexes, colour by colour.
   for (int it = 0; it < options.max_iterations && current_min < options.min_quality; ++it) {
     report_progress(options.progress, "smooth", static_cast<double>(it) / options.max_iterations);
-    const double bar = options.min_quality + options.margin;
+    // Untangling moves only the nodes of inverted hexes (the rest keeps its shape for the quality
+    // phase); the quality phase the nodes of hexes below the target plus the margin.
+    const double bar = untangling ? 1e-12 : options.min_quality + options.margin;
     std::vector<char> active(nn, 0);
     for (std::size_t h = 0; h < nh; ++h)
       if (sj[h] < bar)
@@ -209,10 +242,41 @@ SmoothReport smooth_mesh(const BRepQuery& query, HexMesh& mesh, const SmoothOpti
     ++report.iterations;
     measure();
     const double new_min = *std::min_element(sj.begin(), sj.end());
-    stalled_sweeps = new_min > best_min + 1e-6 ? 0 : stalled_sweeps + 1;
+    const auto inverted = std::count_if(sj.begin(), sj.end(), [](double v) { return v <= 0.0; });
+    if (untangling) {  // progress while untangling: fewer inverted hexes
+      stalled_sweeps = inverted < fewest_inverted ? 0 : stalled_sweeps + 1;
+      fewest_inverted = std::min<std::int64_t>(fewest_inverted, inverted);
+    } else {
+      stalled_sweeps = new_min > best_min + 1e-3 ? 0 : stalled_sweeps + 1;
+    }
     best_min = std::max(best_min, new_min);
     current_min = new_min;
-    if (moves == 0 || stalled_sweeps >= 6) break;
+    if (moves == 0 || stalled_sweeps >= options.patience) {
+      // Stalled with inverted hexes left: switch to untangling (the negative determinants first)
+      // until none is left, then back to raising the worst value. At most one switch each way.
+      if (current_min <= 0.0 && !untangling && !untangled_once) {
+        untangling = true;
+        opt.set_untangle(true);
+        stalled_sweeps = 0;
+        continue;
+      }
+      if (untangling) {
+        untangling = false;
+        untangled_once = true;
+        opt.set_untangle(false);
+        stalled_sweeps = 0;
+        best_min = current_min;
+        continue;
+      }
+      break;
+    }
+    if (untangling && current_min > 0.0) {
+      untangling = false;
+      untangled_once = true;
+      opt.set_untangle(false);
+      stalled_sweeps = 0;
+      best_min = current_min;
+    }
   }
   report.final_min = current_min;
   report.final_mean = std::accumulate(sj.begin(), sj.end(), 0.0) / static_cast<double>(nh);

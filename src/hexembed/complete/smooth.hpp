@@ -21,6 +21,8 @@ struct SmoothOptions {
   double margin = 0.2;
   /// Upper limit on sweeps over the active nodes.
   int max_iterations = 60;
+  /// Stop after this many sweeps without a gain of 1e-3 in the worst scaled Jacobian.
+  int patience = 6;
   /// Pattern-search rounds per node and sweep (each halves the step when nothing improves).
   int node_rounds = 10;
   ProgressFn progress;

@@ -1,5 +1,8 @@
 #include "hexembed/io/write_mesh.hpp"
 
+#include "hexembed/io/exodus.hpp"
+#include "hexembed/io/inp.hpp"
+
 #include "hexembed/core/errors.hpp"
 
 #include <fmt/format.h>
@@ -22,7 +25,7 @@ std::string lower_extension(const fs::path& path) {
 
 }  // namespace
 
-std::vector<std::string> mesh_extensions() { return {".msh", ".vtu"}; }
+std::vector<std::string> mesh_extensions() { return {".msh", ".vtu", ".exo", ".e", ".inp"}; }
 
 void check_mesh_extension(const fs::path& path) {
   const std::string ext = lower_extension(path);
@@ -38,6 +41,10 @@ void write_mesh(const HexMesh& mesh, const fs::path& path, const WriteOptions& o
   const std::string ext = lower_extension(path);
   if (ext == ".msh") {
     write_msh(mesh, path, options.msh);
+  } else if (ext == ".exo" || ext == ".e") {
+    write_exodus(mesh, path);
+  } else if (ext == ".inp") {
+    write_inp(mesh, path);
   } else {
     write_vtu(mesh, path, options.vtu);
   }

@@ -1,6 +1,7 @@
 #pragma once
 /// @file write_mesh.hpp
-/// Picks the writer by file extension: .msh (MSH 4.1), .vtu (VTK XML); more formats as they come.
+/// Picks the writer by file extension: .msh (MSH 4.1), .vtu (VTK XML), .exo/.e (Exodus II), .inp
+/// (Abaqus).
 
 #include "hexembed/io/msh.hpp"
 #include "hexembed/io/vtu.hpp"

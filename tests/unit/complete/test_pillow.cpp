@@ -1,0 +1,102 @@
+// Tests of complete/pillow.cpp: the sheets keep the mesh valid (verifier), give every sheet hex one
+// boundary face, leave ownership of the boundary unchanged and remove quads folding on a curve.
+#include "hexembed/complete/pillow.hpp"
+
+#include "hexembed/mesh/structured.hpp"
+#include "hexembed/verify/verify.hpp"
+#include "support_complete.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+namespace hexembed {
+namespace {
+
+/// Per hex, how many of its faces are quads of the mesh.
+std::vector<int> boundary_faces_per_hex(const HexMesh& m) {
+  std::set<std::array<Index, 4>> quads;
+  for (auto q : m.quads) {
+    std::sort(q.begin(), q.end());
+    quads.insert(q);
+  }
+  std::vector<int> out;
+  for (const auto& h : m.hexes) {
+    int n = 0;
+    for (const auto& f : kHexFaces) {
+      std::array<Index, 4> k{h[static_cast<std::size_t>(f[0])], h[static_cast<std::size_t>(f[1])],
+                             h[static_cast<std::size_t>(f[2])], h[static_cast<std::size_t>(f[3])]};
+      std::sort(k.begin(), k.end());
+      n += quads.count(k) ? 1 : 0;
+    }
+    out.push_back(n);
+  }
+  return out;
+}
+
+TEST(PillowSurfaces, BoxGetsOneLayerWithOneBoundaryFaceEach) {
+  HexMesh m = structured_box_mesh(Vec3(0, 0, 0), Vec3(3, 3, 3), {3, 3, 3});
+  const auto quads = m.quads;
+  const auto owners = m.node_owner;
+  const PillowReport r = pillow_surfaces(m);
+  EXPECT_EQ(r.new_hexes, 54);   // one per boundary quad
+  EXPECT_EQ(r.new_nodes, 56);   // 64 nodes, 8 inside
+  EXPECT_EQ(m.num_hexes(), 27 + 54);
+  const auto faces = boundary_faces_per_hex(m);
+  for (Index h = 0; h < m.num_hexes(); ++h) EXPECT_EQ(faces[static_cast<std::size_t>(h)], h < 27 ? 0 : 1) << h;
+  EXPECT_EQ(m.quads, quads);  // the boundary keeps its nodes and ownership
+  for (std::size_t n = 0; n < owners.size(); ++n) EXPECT_EQ(m.node_owner[n], owners[n]);
+  const VerifyReport v = verify_mesh(m);
+  EXPECT_TRUE(v.ok()) << v.failures[0];
+}
+
+TEST(PillowSurfaces, InterfaceGetsASheetOnEachSide) {
+  HexMesh m = structured_lattice_mesh({std::vector<double>{0, 1, 2}, {0, 1}, {0, 1}}, {0, 1}, {2, 2, 2});
+  const Index before = m.num_hexes();
+  const PillowReport r = pillow_surfaces(m);
+  // Each volume: its 5 outer surfaces and the interface, 4 quads each.
+  EXPECT_EQ(r.new_hexes, 2 * 6 * 4);
+  EXPECT_EQ(m.num_hexes(), before + 48);
+  const VerifyReport v = verify_mesh(m);
+  EXPECT_TRUE(v.ok()) << v.failures[0];
+}
+
+TEST(PillowCurves, NoQuadFoldsAfterwardsAndTheMeshStaysValid) {
+  const BRep b = generate_model("pyramid4");
+  HexMesh m = test::base_mesh(b, 20);
+  Index folding = 0;
+  for (Index q = 0; q < static_cast<Index>(m.quads.size()); ++q) folding += quad_folds_on_curve(m, q) ? 1 : 0;
+  ASSERT_GT(folding, 0) << "the pyramid's diagonal curves should fold quads of the base mesh";
+  const VerifyReport before = verify_mesh(m);
+  pillow_surfaces(m);
+  Index surfaces = 0;
+  const PillowReport r = pillow_curves(m, {}, &surfaces);
+  EXPECT_EQ(surfaces, 5);  // every face of the pyramid has a diagonal curve
+  EXPECT_GT(r.new_hexes, 0);
+  for (Index q = 0; q < static_cast<Index>(m.quads.size()); ++q) EXPECT_FALSE(quad_folds_on_curve(m, q)) << q;
+  const VerifyReport after = verify_mesh(m);
+  ASSERT_TRUE(after.ok()) << after.failures[0];
+  EXPECT_EQ(after.surface_euler, before.surface_euler);  // each surface keeps its patch topology
+  // A convex corner gets fewer than two hexes per surface at its vertex node (the corner quads stay
+  // out of the layers; without that each of the 3 surfaces' rings would put 2 hexes there).
+  for (Index v = 0; v < b.num_vertices(); ++v) {
+    const Index n = m.vertex_node[static_cast<std::size_t>(v)];
+    const auto k = std::count_if(m.hexes.begin(), m.hexes.end(),
+                                 [&](const auto& h) { return std::find(h.begin(), h.end(), n) != h.end(); });
+    if (v != 4) EXPECT_LT(k, 6) << "base corner vertex " << v;  // the apex (valence 4) aside
+  }
+}
+
+TEST(PillowCurves, BoxHasNothingToDo) {
+  HexMesh m = structured_box_mesh(Vec3(0, 0, 0), Vec3(2, 2, 2), {2, 2, 2});
+  pillow_surfaces(m);
+  const Index hexes = m.num_hexes();
+  Index surfaces = -1;
+  pillow_curves(m, {}, &surfaces);
+  EXPECT_EQ(surfaces, 0);
+  EXPECT_EQ(m.num_hexes(), hexes);
+}
+
+}  // namespace
+}  // namespace hexembed

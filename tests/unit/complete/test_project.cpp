@@ -1,0 +1,71 @@
+// Tests of complete/project.cpp: after projection vertex nodes sit on their vertices, curve nodes on
+// their curves at equal arc-length steps, surface nodes on their surfaces.
+#include "hexembed/complete/project.hpp"
+
+#include "hexembed/brep/finalize.hpp"
+#include "hexembed/brep/primitives.hpp"
+#include "hexembed/core/errors.hpp"
+#include "hexembed/mesh/structured.hpp"
+#include "support_complete.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace hexembed {
+namespace {
+
+TEST(Project, PerturbedBoxGoesBackOntoItsGeometry) {
+  const Vec3 lo(0, 0, 0), hi(2, 1, 1);
+  const BRep b = box_brep(lo, hi);
+  const BRepQuery q(b);
+  HexMesh m = structured_box_mesh(lo, hi, {8, 4, 4});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> d(-0.08, 0.08);
+  for (auto& p : m.nodes) p += Vec3(d(rng), d(rng), d(rng));
+  const ProjectReport r = project_boundary(q, m);
+  EXPECT_GT(r.max_vertex_move, 0.0);
+  for (std::size_t n = 0; n < m.nodes.size(); ++n) {
+    const EntityRef o = m.node_owner[n];
+    const Vec3& p = m.nodes[n];
+    if (o.dim == Dim::Vertex) EXPECT_NEAR((p - b.vertex_point(o.id)).norm(), 0.0, 1e-12);
+    if (o.dim == Dim::Curve) EXPECT_NEAR(q.closest_on_curve(o.id, p).distance, 0.0, 1e-9);
+    if (o.dim == Dim::Surface) EXPECT_NEAR(q.closest_on_surface(o.id, p).distance, 0.0, 1e-9);
+  }
+  // Curve 0 runs along x over 8 edges: its nodes at x = 0.25 k.
+  std::vector<double> xs;
+  for (std::size_t n = 0; n < m.nodes.size(); ++n)
+    if (m.node_owner[n] == EntityRef{Dim::Curve, 0}) xs.push_back(m.nodes[n].x());
+  std::sort(xs.begin(), xs.end());
+  ASSERT_EQ(xs.size(), 7u);
+  for (std::size_t k = 0; k < xs.size(); ++k) EXPECT_NEAR(xs[k], 0.25 * static_cast<double>(k + 1), 1e-12);
+}
+
+TEST(Project, StaircaseOfAPyramidEndsOnTheFacets) {
+  const BRep b = generate_model("pyramid4");
+  const BRepQuery q(b);
+  HexMesh m = test::base_mesh(b, 20);
+  project_boundary(q, m);
+  for (std::size_t n = 0; n < m.nodes.size(); ++n) {
+    const EntityRef o = m.node_owner[n];
+    if (o.dim == Dim::Curve) EXPECT_LT(q.closest_on_curve(o.id, m.nodes[n]).distance, 1e-9);
+    if (o.dim == Dim::Surface) EXPECT_LT(q.closest_on_surface(o.id, m.nodes[n]).distance, 1e-9);
+  }
+}
+
+TEST(Project, CurvePointAtArcLength) {
+  const BRep b = box_brep(Vec3(0, 0, 0), Vec3(2, 1, 1));
+  EXPECT_NEAR((curve_point_at(b, 0, 0.5) - Vec3(0.5, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((curve_point_at(b, 0, -1) - Vec3(0, 0, 0)).norm(), 0.0, 1e-12);  // clamped
+  EXPECT_NEAR((curve_point_at(b, 0, 5) - Vec3(2, 0, 0)).norm(), 0.0, 1e-12);
+}
+
+TEST(Project, MeshOfAnotherBRepIsRefused) {
+  const BRep b = box_brep(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const BRepQuery q(b);
+  HexMesh m = structured_lattice_mesh({std::vector<double>{0, 1, 2}, {0, 1}, {0, 1}}, {0, 1}, {1, 1, 1});
+  EXPECT_THROW(project_boundary(q, m), InvalidInput);
+}
+
+}  // namespace
+}  // namespace hexembed
