@@ -67,6 +67,89 @@ bool is_cad_file(const std::string& path) {
   return ext == ".step" || ext == ".stp" || ext == ".iges" || ext == ".igs" || ext == ".brep" || ext == ".brp";
 }
 
+/// One run of steps 3-6 on one grid placement.
+struct Attempt {
+  std::optional<Grid> grid;
+  EmbedReport er;
+  HexMesh mesh;
+  VerifyReport vr;
+  std::optional<CompleteReport> cr;
+  MeshQuality quality;
+  bool centred = false;
+  bool ok = false;  ///< embedded (or a baseline), equivalent and, when completed, no inverted hex
+};
+
+Attempt run_attempt(const MeshCommand& cmd, const CommonOptions& common, const BRep& brep, const BRepQuery& query,
+                    const ImportOptions& io, const GridOptions& go, bool baseline, ProgressBar& bar, RunReport& report,
+                    std::optional<BRep>& fine, bool& fine_tried) {
+  Attempt at;
+  at.centred = go.plane_points.empty();
+  at.grid = make_grid(used_points(brep), area_normals(brep), go);
+  const Grid& grid = *at.grid;
+  require_memory(estimate_grid_bytes(grid.num_cells()),
+                 fmt::format("a grid of {}x{}x{} cells", grid.cells()[0], grid.cells()[1], grid.cells()[2]));
+
+  // Step 3: the base grid with ownership.
+  report.begin("embed");
+  Embedding embedding(grid);
+  if (baseline) {
+    InOutOptions opt;
+    opt.mode = cmd.method == "inout-intersect" ? InOutMode::InsideOrIntersected : InOutMode::Inside;
+    opt.progress = bar.hook();
+    at.er = embed_inout(query, embedding, opt);
+  } else {
+    FeatureOptions fo;
+    fo.progress = bar.hook();
+    at.er = embed_features(query, embedding, fo);
+  }
+
+  // Step 4: the hex mesh.
+  report.begin("mesh");
+  MeshFromEmbeddingOptions mo;
+  mo.progress = bar.hook();
+  at.mesh = mesh_from_embedding(brep, embedding, mo);
+  if (at.mesh.num_hexes() == 0)
+    throw TopologyError(fmt::format("{}: no cell of the grid lies in the model at cell size {:.4g}; use smaller cells",
+                                    cmd.input, grid.spacing()));
+
+  // Step 5: verify topological equivalence of the base mesh, independently of how it was made.
+  report.begin("verify");
+  VerifyOptions vo;
+  vo.match_by_geometry = false;
+  at.vr = verify_against_brep(at.mesh, brep, query, vo);
+
+  // Step 6: completion (final stage) of a base mesh that is topologically equivalent: sheets,
+  // projection onto a tessellation fine enough for it (re-tessellated once when the first was
+  // coarse), smoothing and untangling; the result verified again.
+  if (cmd.stage == "final" && at.er.ok() && at.vr.ok()) {
+    report.begin("complete");
+    const double want = 0.02 * grid.spacing();
+    if (!fine_tried && is_cad_file(cmd.input) && cmd.deflection <= 0 && brep.info.tessellation_deflection > want) {
+      fine_tried = true;
+      ImportOptions fo = io;
+      fo.deflection = want;
+      fine = import_model(cmd.input, fo);
+      if (fine->num_vertices() != brep.num_vertices() || fine->num_curves() != brep.num_curves() ||
+          fine->num_surfaces() != brep.num_surfaces()) {
+        say(common, "hexembed: note: the finer tessellation has other entities; projecting onto the first one");
+        fine.reset();
+      }
+    }
+    const BRep& target = fine ? *fine : brep;
+    const BRepQuery target_query(target);
+    CompleteOptions co;
+    co.pillow = cmd.pillow == "none" ? PillowMode::None : cmd.pillow == "surfaces" ? PillowMode::Surfaces : PillowMode::Curves;
+    co.smooth.min_quality = cmd.min_quality;
+    co.smooth.max_iterations = cmd.max_iterations;
+    co.progress = bar.hook();
+    at.cr = complete_mesh(target_query, at.mesh, co);
+    at.vr = verify_against_brep(at.mesh, brep, query, vo);
+  }
+  at.quality = measure_quality(at.mesh);
+  at.ok = (baseline || (at.er.ok() && at.vr.ok())) && !(at.cr && at.quality.inverted > 0);
+  return at;
+}
+
 }  // namespace
 
 int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
@@ -113,77 +196,42 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     say(common, "hexembed: " + choice.reason);
     report.data()["resolution"] = {{"cell_size", choice.cell_size}, {"reason", choice.reason}};
   }
-  const Grid grid = make_grid(used_points(brep), area_normals(brep), go);
-  require_memory(estimate_grid_bytes(grid.num_cells()),
-                 fmt::format("a grid of {}x{}x{} cells", grid.cells()[0], grid.cells()[1], grid.cells()[2]));
-  report.data()["grid"] = {{"cells", {grid.cells()[0], grid.cells()[1], grid.cells()[2]}},
-                           {"cell_size", grid.spacing()}, {"aligned", !grid.transform().is_identity()}};
-
-  // Step 3: the base grid with ownership.
-  report.begin("embed");
-  Embedding embedding(grid);
-  const bool baseline = cmd.method != "embed";
-  EmbedReport er;
-  if (baseline) {
-    InOutOptions opt;
-    opt.mode = cmd.method == "inout-intersect" ? InOutMode::InsideOrIntersected : InOutMode::Inside;
-    opt.progress = bar.hook();
-    er = embed_inout(query, embedding, opt);
-  } else {
-    FeatureOptions fo;
-    fo.progress = bar.hook();
-    er = embed_features(query, embedding, fo);
+  // Steps 3-6 per grid placement: the planes through the most vertices first, then the centred
+  // grid when the first fails (an embedding failure or hexes that stay inverted); the grid offset
+  // is a free choice, and another one often avoids a configuration the first cannot complete.
+  std::vector<GridOptions> placements{go};
+  if (!go.plane_points.empty() && cmd.method == "embed") {
+    GridOptions centred = go;
+    centred.plane_points.clear();
+    placements.push_back(centred);
   }
-
-  // Step 4: the hex mesh.
-  report.begin("mesh");
-  MeshFromEmbeddingOptions mo;
-  mo.progress = bar.hook();
-  HexMesh mesh = mesh_from_embedding(brep, embedding, mo);
-  if (mesh.num_hexes() == 0)
-    throw TopologyError(fmt::format("{}: no cell of the grid lies in the model at cell size {:.4g}; use smaller cells",
-                                    cmd.input, grid.spacing()));
-
-  // Step 5: verify topological equivalence of the base mesh, independently of how it was made.
-  report.begin("verify");
-  VerifyOptions vo;
-  vo.match_by_geometry = false;
-  VerifyReport vr = verify_against_brep(mesh, brep, query, vo);
-
-  // Step 6: completion (final stage) of a base mesh that is topologically equivalent: sheets,
-  // projection onto a tessellation fine enough for it (re-tessellated when the first was coarse),
-  // smoothing and untangling; the result verified again.
-  std::optional<CompleteReport> cr;
-  if (cmd.stage == "final" && er.ok() && vr.ok()) {
-    report.begin("complete");
-    std::optional<BRep> fine;
-    const double want = 0.02 * grid.spacing();
-    if (is_cad_file(cmd.input) && cmd.deflection <= 0 && brep.info.tessellation_deflection > want) {
-      ImportOptions fo = io;
-      fo.deflection = want;
-      fine = import_model(cmd.input, fo);
-      if (fine->num_vertices() != brep.num_vertices() || fine->num_curves() != brep.num_curves() ||
-          fine->num_surfaces() != brep.num_surfaces()) {
-        say(common, "hexembed: note: the finer tessellation has other entities; projecting onto the first one");
-        fine.reset();
-      }
-    }
-    const BRep& target = fine ? *fine : brep;
-    const BRepQuery target_query(target);
-    CompleteOptions co;
-    co.pillow = cmd.pillow == "none" ? PillowMode::None : cmd.pillow == "surfaces" ? PillowMode::Surfaces : PillowMode::Curves;
-    co.smooth.min_quality = cmd.min_quality;
-    co.smooth.max_iterations = cmd.max_iterations;
-    co.progress = bar.hook();
-    cr = complete_mesh(target_query, mesh, co);
-    vr = verify_against_brep(mesh, brep, query, vo);
+  const bool baseline = cmd.method != "embed";
+  std::optional<BRep> fine;  // the finer tessellation for projection, made once
+  bool fine_tried = false;
+  std::optional<Attempt> chosen;
+  for (std::size_t pi = 0; pi < placements.size(); ++pi) {
+    Attempt at = run_attempt(cmd, common, brep, query, io, placements[pi], baseline, bar, report, fine, fine_tried);
+    const bool better = !chosen || (at.ok && !chosen->ok) || (at.er.ok() && !chosen->er.ok());
+    if (better) chosen = std::move(at);
+    if (chosen->ok) break;
+    if (pi + 1 < placements.size())
+      say(common, "hexembed: note: the grid through the vertices did not give a valid mesh; trying the centred grid");
   }
   bar.finish();
-  const MeshQuality quality = measure_quality(mesh);
+  const Grid& grid = *chosen->grid;
+  const EmbedReport& er = chosen->er;
+  const HexMesh& mesh = chosen->mesh;
+  const VerifyReport& vr = chosen->vr;
+  const std::optional<CompleteReport>& cr = chosen->cr;
+  const MeshQuality& quality = chosen->quality;
+  report.data()["grid"] = {{"cells", {grid.cells()[0], grid.cells()[1], grid.cells()[2]}},
+                           {"cell_size", grid.spacing()},
+                           {"aligned", !grid.transform().is_identity()},
+                           {"centred", chosen->centred}};
 
   // Step 7: write every output (each atomically); a failed embedding writes nothing unless asked.
   const bool inverted = cr && quality.inverted > 0;
-  const bool failed = (!baseline && (!er.ok() || !vr.ok())) || inverted;
+  const bool failed = !chosen->ok;
   report.begin("write");
   WriteOptions wo;
   wo.msh.binary = cmd.binary;

@@ -18,7 +18,7 @@ struct ProjectOptions {
   /// Jacobi rounds of "move to the mean of the quad neighbours, project back" for surface nodes.
   int surface_relax_iterations = 8;
   /// Jacobi rounds of Laplacian relaxation (mean of the hex-edge neighbours) for interior nodes.
-  int volume_relax_iterations = 10;
+  int volume_relax_iterations = 20;
   ProgressFn progress;
 };
 
