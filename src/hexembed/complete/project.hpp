@@ -16,7 +16,7 @@ namespace hexembed {
 /// Options of `project_boundary`.
 struct ProjectOptions {
   /// Jacobi rounds of "move to the mean of the quad neighbours, project back" for surface nodes.
-  int surface_relax_iterations = 8;
+  int surface_relax_iterations = 30;
   /// Jacobi rounds of Laplacian relaxation (mean of the hex-edge neighbours) for interior nodes.
   int volume_relax_iterations = 20;
   ProgressFn progress;
