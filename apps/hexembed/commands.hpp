@@ -26,7 +26,7 @@ struct MeshCommand {
   std::string stage = "final";  ///< base | final
   std::string pillow = "curves";  ///< curves | surfaces | none
   double min_quality = 0.3;         ///< smoothing stops when every hex reaches this scaled Jacobian
-  int max_iterations = 60;          ///< smoothing sweeps at most
+  int max_iterations = 120;         ///< smoothing sweeps at most
   bool align = false;
   bool centre_grid = false;  ///< centre the grid on the box instead of snapping planes to vertices
   bool binary = false;

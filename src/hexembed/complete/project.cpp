@@ -119,10 +119,25 @@ ProjectReport project_boundary(const BRepQuery& query, HexMesh& mesh, const Proj
     }
     const double len = curve_length(brep, c);
     const double edges = static_cast<double>(chain.size() - 1);
+    // Where each node goes: for an open curve half way between the equal step and the arc length
+    // of its closest point (made increasing along the chain), so that nodes move little and stay
+    // in order; for a closed curve the equal step.
+    std::vector<double> at(chain.size());
+    for (std::size_t k = 0; k < chain.size(); ++k) at[k] = len * static_cast<double>(k) / edges;
+    if (!cu.closed()) {
+      double prev = 0.0;
+      for (std::size_t k = 1; k + 1 < chain.size(); ++k) {
+        const double uniform = at[k];
+        double near = query.closest_on_curve(c, mesh.nodes[static_cast<std::size_t>(chain[k])]).arc_length;
+        near = std::clamp(near, prev, len);
+        prev = near;
+        at[k] = 0.5 * (uniform + near);
+      }
+    }
     for (std::size_t k = 1; k + 1 < chain.size(); ++k) {
       const Index n = chain[k];
       if (mesh.node_owner[static_cast<std::size_t>(n)].dim != Dim::Curve) continue;
-      const Vec3 p = curve_point_at(brep, c, len * static_cast<double>(k) / edges);
+      const Vec3 p = curve_point_at(brep, c, at[k]);
       report.max_curve_move = std::max(report.max_curve_move, (mesh.nodes[static_cast<std::size_t>(n)] - p).norm());
       mesh.nodes[static_cast<std::size_t>(n)] = p;
     }

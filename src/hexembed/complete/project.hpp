@@ -33,8 +33,9 @@ struct ProjectReport {
 /// Moves the nodes of `mesh` onto the B-Rep `query.brep()`: `mesh.topology` must have been made
 /// from that B-Rep (same ids, as `mesh_from_embedding` does). A curve's nodes are placed, in chain
 /// order from its start vertex (or, for a closed curve without one, from the node nearest its
-/// first point, in its direction), at equal arc-length steps along the curve's polyline. Surface
-/// nodes go to the closest point of their own surface's facets. Results do not depend on thread
+/// first point, in its direction): on an open curve half way between equal arc-length steps and
+/// the arc length of the node's closest point (kept increasing along the chain), on a closed one
+/// at equal steps. Surface nodes go to the closest point of their own surface's facets. Results do not depend on thread
 /// count. Throws InvalidInput when the mesh's entity counts differ from the B-Rep's.
 ProjectReport project_boundary(const BRepQuery& query, HexMesh& mesh, const ProjectOptions& options = {});
 

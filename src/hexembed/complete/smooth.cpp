@@ -198,6 +198,7 @@ SmoothReport smooth_mesh(const BRepQuery& query, HexMesh& mesh, const SmoothOpti
   const std::vector<int> colour = colour_nodes(mesh, hexes_of, &report.colours);
   NodeOptimiser opt(query, mesh, hexes_of, edge_nb, options.node_rounds);
   std::vector<double> sj(nh);
+  std::vector<Vec3> saved_nodes;  // the nodes of the best state seen so far
   auto measure = [&] {
     tbb::parallel_for(std::size_t{0}, nh, [&](std::size_t h) { sj[h] = hex_scaled_jacobian(hex_points(mesh, static_cast<Index>(h))); });
   };
@@ -207,6 +208,24 @@ SmoothReport smooth_mesh(const BRepQuery& query, HexMesh& mesh, const SmoothOpti
   double best_min = current_min;
   int stalled_sweeps = 0;
   bool untangling = false, untangled_once = false;
+  int kicks = 0;  // restarts from the neighbours' means at a local optimum
+  // The best state seen (fewest inverted hexes, then the highest worst value) and its nodes.
+  std::pair<std::int64_t, double> best_key{std::numeric_limits<std::int64_t>::max(), -2.0};
+  auto current_key = [&] {
+    const std::int64_t inv = std::count_if(sj.begin(), sj.end(), [](double v) { return v <= 0.0; });
+    return std::pair<std::int64_t, double>{inv, *std::min_element(sj.begin(), sj.end())};
+  };
+  auto better_key = [](const std::pair<std::int64_t, double>& a, const std::pair<std::int64_t, double>& b) {
+    return a.first < b.first || (a.first == b.first && a.second > b.second);
+  };
+  auto remember_best = [&] {
+    const auto k = current_key();
+    if (better_key(k, best_key)) {
+      best_key = k;
+      saved_nodes = mesh.nodes;
+    }
+  };
+
   std::int64_t fewest_inverted = std::numeric_limits<std::int64_t>::max();
   // A tangled start untangles first (the negative determinants before the worst value).
   if (current_min <= 0.0) {
@@ -268,6 +287,35 @@ SmoothReport smooth_mesh(const BRepQuery& query, HexMesh& mesh, const SmoothOpti
         best_min = current_min;
         continue;
       }
+      if (current_min < options.min_quality && kicks < options.max_kicks) {
+        // At a local optimum below the target: move the interior nodes of the worst hexes (the
+        // inverted ones, else those within 0.05 of the worst) to the mean of their neighbours,
+        // even if worse, and start again from there. The best state seen is kept in the end.
+        ++kicks;
+        remember_best();
+        const double kick_bar = current_min <= 0.0 ? 0.0 : current_min + 0.05;
+        std::vector<std::pair<Index, Vec3>> moved;
+        for (std::size_t h = 0; h < nh; ++h) {
+          if (sj[h] > kick_bar) continue;
+          for (Index v : mesh.hexes[h]) {
+            if (mesh.node_owner[static_cast<std::size_t>(v)].dim != Dim::Volume) continue;
+            Vec3 mean = Vec3::Zero();
+            const auto row = edge_nb.row(v);
+            for (Index w : row) mean += mesh.nodes[static_cast<std::size_t>(w)];
+            if (!row.empty()) moved.emplace_back(v, mean / static_cast<double>(row.size()));
+          }
+        }
+        for (const auto& [v, x] : moved) mesh.nodes[static_cast<std::size_t>(v)] = x;
+        measure();
+        current_min = *std::min_element(sj.begin(), sj.end());
+        best_min = current_min;
+        untangling = current_min <= 0.0;
+        untangled_once = false;
+        opt.set_untangle(untangling);
+        fewest_inverted = std::numeric_limits<std::int64_t>::max();
+        stalled_sweeps = 0;
+        continue;
+      }
       break;
     }
     if (untangling && current_min > 0.0) {
@@ -277,6 +325,11 @@ SmoothReport smooth_mesh(const BRepQuery& query, HexMesh& mesh, const SmoothOpti
       stalled_sweeps = 0;
       best_min = current_min;
     }
+  }
+  if (kicks > 0 && better_key(best_key, current_key())) {  // a kick made it worse: back to the best
+    mesh.nodes = saved_nodes;
+    measure();
+    current_min = *std::min_element(sj.begin(), sj.end());
   }
   report.final_min = current_min;
   report.final_mean = std::accumulate(sj.begin(), sj.end(), 0.0) / static_cast<double>(nh);

@@ -20,9 +20,12 @@ struct SmoothOptions {
   /// neighbours of bad hexes make room).
   double margin = 0.2;
   /// Upper limit on sweeps over the active nodes.
-  int max_iterations = 60;
+  int max_iterations = 120;
   /// Stop after this many sweeps without a gain of 1e-3 in the worst scaled Jacobian.
   int patience = 6;
+  /// At a tangled local optimum, up to this many restarts with the interior nodes of the inverted
+  /// hexes moved to the mean of their neighbours.
+  int max_kicks = 12;
   /// Pattern-search rounds per node and sweep (each halves the step when nothing improves).
   int node_rounds = 10;
   ProgressFn progress;

@@ -32,13 +32,16 @@ TEST(Project, PerturbedBoxGoesBackOntoItsGeometry) {
     if (o.dim == Dim::Curve) EXPECT_NEAR(q.closest_on_curve(o.id, p).distance, 0.0, 1e-9);
     if (o.dim == Dim::Surface) EXPECT_NEAR(q.closest_on_surface(o.id, p).distance, 0.0, 1e-9);
   }
-  // Curve 0 runs along x over 8 edges: its nodes at x = 0.25 k.
+  // Curve 0 runs along x over 8 edges: its nodes, in node (= chain) order, increase along it and
+  // sit half way between the equal steps x = 0.25 k and their perturbed positions (within 0.04).
   std::vector<double> xs;
   for (std::size_t n = 0; n < m.nodes.size(); ++n)
     if (m.node_owner[n] == EntityRef{Dim::Curve, 0}) xs.push_back(m.nodes[n].x());
-  std::sort(xs.begin(), xs.end());
   ASSERT_EQ(xs.size(), 7u);
-  for (std::size_t k = 0; k < xs.size(); ++k) EXPECT_NEAR(xs[k], 0.25 * static_cast<double>(k + 1), 1e-12);
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    EXPECT_NEAR(xs[k], 0.25 * static_cast<double>(k + 1), 0.04 + 1e-12);
+    if (k > 0) EXPECT_GT(xs[k], xs[k - 1]);
+  }
 }
 
 TEST(Project, StaircaseOfAPyramidEndsOnTheFacets) {
