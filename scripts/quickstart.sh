@@ -6,6 +6,7 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
 mkdir -p out
-./build/hexembed mesh examples/lbracket.step -o out/lbracket.msh -o out/lbracket.vtu --report out/lbracket.json
-./build/hexembed check out/lbracket.msh --cad examples/lbracket.step || true
-echo "hexembed: wrote out/lbracket.msh (gmsh) and out/lbracket.vtu (ParaView); report in out/lbracket.json"
+./build/hexembed mesh examples/lbracket.step -o out/lbracket.msh -o out/lbracket.exo -o out/lbracket.inp \
+  -o out/lbracket.vtu --report out/lbracket.json
+./build/hexembed check out/lbracket.msh --cad examples/lbracket.step --min-sj 0.2 --max-dist-cells 0.05 || true
+echo "hexembed: wrote out/lbracket.{msh,exo,inp,vtu} (gmsh, Exodus II, Abaqus, ParaView); report in out/lbracket.json"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job as a user runs it: mesh the bundled L-bracket, check it, and the properties a user relies
+# The main job as a user runs it: mesh the bundled L-bracket (final stage, four formats), check it, and the properties a user relies
 # on: byte-identical output for any thread count, ASCII and binary MSH agree, the JSON report, and a
 # meshing failure (valence 7) exits 1 with a per-entity diagnostic and writes nothing.
 source "$(dirname "$0")/lib.sh"
@@ -7,10 +7,13 @@ MODEL="$SRC/examples/lbracket.step"
 [ -f "$MODEL" ] || { echo "missing $MODEL"; exit 1; }
 mkdir -p "$WORK/o"
 
-"$HEXEMBED" mesh "$MODEL" -o "$WORK/o/a.msh" -o "$WORK/o/a.vtu" --report "$WORK/o/r.json" --threads 1 -q 2>"$WORK/err"
+"$HEXEMBED" mesh "$MODEL" -o "$WORK/o/a.msh" -o "$WORK/o/a.vtu" -o "$WORK/o/a.exo" -o "$WORK/o/a.inp" --report "$WORK/o/r.json" \
+  --threads 1 -q 2>"$WORK/err"
 rc=$?
 [ $rc -eq 0 ] && pass || fail "mesh exited $rc: $(cat "$WORK/err")"
-[ -s "$WORK/o/a.msh" ] && [ -s "$WORK/o/a.vtu" ] && pass || fail "outputs missing"
+[ -s "$WORK/o/a.msh" ] && [ -s "$WORK/o/a.vtu" ] && [ -s "$WORK/o/a.exo" ] && [ -s "$WORK/o/a.inp" ] && pass || fail "outputs missing"
+grep -q '"quality"' "$WORK/o/r.json" && grep -q '"sj_histogram"' "$WORK/o/r.json" && grep -q '"completion"' "$WORK/o/r.json" \
+  && pass || fail "report lacks the quality and completion figures"
 [ ! -s "$WORK/err" ] && pass || fail "--quiet still printed: $(cat "$WORK/err")"
 grep -q '"stages"' "$WORK/o/r.json" && grep -q '"peak_memory_bytes"' "$WORK/o/r.json" && grep -q '"hexes"' "$WORK/o/r.json" \
   && pass || fail "report lacks stages/peak memory/counts"
@@ -22,7 +25,7 @@ grep -q '"stages"' "$WORK/o/r.json" && grep -q '"peak_memory_bytes"' "$WORK/o/r.
 "$HEXEMBED" check "$WORK/o/c.msh" >"$WORK/checkb" && grep -q '^PASS' "$WORK/checkb" \
   && pass || fail "hexembed check rejects the binary mesh: $(tail -n 3 "$WORK/checkb")"
 if [ -n "$SHARED" ] && [ -f "$SHARED/tools/hexcheck.py" ] && /usr/bin/python3 -c 'import gmsh, numpy, scipy' 2>/dev/null; then
-  /usr/bin/python3 "$SHARED/tools/hexcheck.py" "$WORK/o/a.msh" --cad "$MODEL" >"$WORK/hc" 2>&1 \
+  /usr/bin/python3 "$SHARED/tools/hexcheck.py" "$WORK/o/a.msh" --cad "$MODEL" --min-sj 0.2 --max-dist-cells 0.05 >"$WORK/hc" 2>&1 \
     && pass || fail "hexcheck.py rejects the mesh: $(tail -n 3 "$WORK/hc")"
 else
   echo "skip: hexcheck.py or python3-gmsh absent"
@@ -36,7 +39,7 @@ if [ -f "$PYR7" ]; then
   [ $rc -eq 1 ] && pass || fail "pyramid7 exited $rc, expected 1"
   grep -q "vertex [0-9]*: valence" "$WORK/err7" && pass || fail "no valence diagnostic: $(cat "$WORK/err7")"
   [ ! -e "$WORK/o/p7.msh" ] && pass || fail "a failed mesh was written"
-  [ -z "$(ls -A "$WORK/o" | grep -v -E '^(a|b|c)\.(msh|vtu)$|^r\.json$')" ] && pass || fail "stray files: $(ls -A "$WORK/o")"
+  [ -z "$(ls -A "$WORK/o" | grep -v -E '^(a|b|c)\.(msh|vtu|exo|inp)$|^r\.json$')" ] && pass || fail "stray files: $(ls -A "$WORK/o")"
 else
   echo "skip: ../shared/models/paper/pyramid7.step absent"
 fi
