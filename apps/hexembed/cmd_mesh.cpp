@@ -197,13 +197,21 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     report.data()["resolution"] = {{"cell_size", choice.cell_size}, {"reason", choice.reason}};
   }
   // Steps 3-6 per grid placement: the planes through the most vertices first, then the centred
-  // grid when the first fails (an embedding failure or hexes that stay inverted); the grid offset
-  // is a free choice, and another one often avoids a configuration the first cannot complete.
+  // grid, then planes through the box's centre, each when the one before fails (an embedding
+  // failure or hexes that stay inverted); the grid offset is a free choice, and another one often
+  // avoids a configuration the first cannot complete.
   std::vector<GridOptions> placements{go};
   if (!go.plane_points.empty() && cmd.method == "embed") {
     GridOptions centred = go;
     centred.plane_points.clear();
     placements.push_back(centred);
+    // Third: grid planes through the centre of the model's box (half a cell off the centred grid
+    // along the axes with an even number of cells).
+    GridOptions through_centre = go;
+    Vec3 lo = brep.points.front(), hi = brep.points.front();
+    for (const Vec3& p : brep.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    through_centre.plane_points = {0.5 * (lo + hi), 0.5 * (lo + hi)};
+    placements.push_back(through_centre);
   }
   const bool baseline = cmd.method != "embed";
   std::optional<BRep> fine;  // the finer tessellation for projection, made once
@@ -215,7 +223,9 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     if (better) chosen = std::move(at);
     if (chosen->ok) break;
     if (pi + 1 < placements.size())
-      say(common, "hexembed: note: the grid through the vertices did not give a valid mesh; trying the centred grid");
+      say(common, fmt::format("hexembed: note: the grid {} did not give a valid mesh; trying the grid {}",
+                              pi == 0 ? "through the vertices" : "centred on the box",
+                              pi == 0 ? "centred on the box" : "through the box's centre"));
   }
   bar.finish();
   const Grid& grid = *chosen->grid;
