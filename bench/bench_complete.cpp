@@ -1,8 +1,10 @@
 // Benchmark: mesh completion (paper section 5: sheets, projection, smoothing and untangling) of a
-// base mesh of about one million hexes (target: under 60 s on 2 cores). Model: the generated
-// cylinder (a closed curve pair, a curved surface, two planes) on a grid sized so that its base mesh
-// has about 1M hexes. Prints the hex counts, seconds per stage, the worst and mean scaled Jacobian
-// reached and peak memory.
+// base mesh of a million hexes or more (target: under 60 s on 2 cores). Models: the generated
+// cylinder (closed curves, a curved surface, two planes; 128 cells along its longest side: 1.6M
+// base hexes) and the generated L-bracket of the quick start (a hole, a fillet, concave curves;
+// 180 cells: about 1M base hexes) and the 4-valent pyramid (230 cells, about 1M base hexes; its
+// base corners keep the smoothing busy below the 0.3 target). Prints the hex counts, seconds, the
+// worst and mean scaled Jacobian reached, smoothing sweeps and peak memory.
 #include "hexembed/cad/generate.hpp"
 #include "hexembed/complete/complete.hpp"
 #include "hexembed/core/memory.hpp"
@@ -24,25 +26,22 @@ struct Base {
   HexMesh mesh;
 };
 
-const Base& base() {
-  static const Base b = [] {
-    Base out;
-    ImportOptions io;
-    io.cells = 128;
-    out.brep = generate_model("cylinder", io);
-    const BRepQuery q(out.brep);
-    GridOptions go;
-    go.cells = 128;  // about 1.0M hexes inside the cylinder
-    Embedding emb(make_grid(out.brep.points, {}, go));
-    embed_features(q, emb);
-    out.mesh = mesh_from_embedding(out.brep, emb);
-    return out;
-  }();
-  return b;
+Base make_base(const char* name, std::int64_t cells) {
+  Base out;
+  ImportOptions io;
+  io.cells = cells;
+  out.brep = generate_model(name, io);
+  const BRepQuery q(out.brep);
+  GridOptions go;
+  go.cells = cells;
+  Embedding emb(make_grid(out.brep.points, {}, go));
+  embed_features(q, emb);
+  out.mesh = mesh_from_embedding(out.brep, emb);
+  return out;
 }
 
-void BM_Complete(benchmark::State& state) {
-  const Base& b = base();
+void run(benchmark::State& state, const char* name, std::int64_t cells) {
+  const Base b = make_base(name, cells);
   const BRepQuery q(b.brep);
   CompleteReport r;
   MeshQuality mq;
@@ -62,12 +61,18 @@ void BM_Complete(benchmark::State& state) {
   state.counters["min_sj"] = mq.min_scaled_jacobian;
   state.counters["mean_sj"] = mq.mean_scaled_jacobian;
   state.counters["sweeps"] = r.smooth.iterations;
-  std::printf("completion of %d base hexes -> %d hexes: %.1f s (target < 60 s); scaled Jacobian min %.3f mean %.3f; "
-              "%d smoothing sweeps; peak memory %.0f MB\n",
-              b.mesh.num_hexes(), hexes, seconds, mq.min_scaled_jacobian, mq.mean_scaled_jacobian, r.smooth.iterations,
-              static_cast<double>(peak_memory_bytes()) / 1e6);
+  std::printf("%s: completion of %d base hexes -> %d hexes: %.1f s (target < 60 s); scaled Jacobian min %.3f mean "
+              "%.3f; %d smoothing sweeps; peak memory %.0f MB\n",
+              name, b.mesh.num_hexes(), hexes, seconds, mq.min_scaled_jacobian, mq.mean_scaled_jacobian,
+              r.smooth.iterations, static_cast<double>(peak_memory_bytes()) / 1e6);
 }
-BENCHMARK(BM_Complete)->Unit(benchmark::kSecond)->UseManualTime()->Iterations(1);
+
+void BM_CompleteCylinder(benchmark::State& state) { run(state, "cylinder", 128); }
+void BM_CompleteLBracket(benchmark::State& state) { run(state, "lbracket", 180); }
+void BM_CompletePyramid4(benchmark::State& state) { run(state, "pyramid4", 230); }
+BENCHMARK(BM_CompleteCylinder)->Unit(benchmark::kSecond)->UseManualTime()->Iterations(1);
+BENCHMARK(BM_CompleteLBracket)->Unit(benchmark::kSecond)->UseManualTime()->Iterations(1);
+BENCHMARK(BM_CompletePyramid4)->Unit(benchmark::kSecond)->UseManualTime()->Iterations(1);
 
 }  // namespace
 
