@@ -197,7 +197,8 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     report.data()["resolution"] = {{"cell_size", choice.cell_size}, {"reason", choice.reason}};
   }
   // Steps 3-6 per grid placement: the planes through the most vertices first, then the centred
-  // grid, then planes through the box's centre, each when the one before fails (an embedding
+  // grid, then planes a quarter cell off the vertices, then planes through the box's centre, each
+  // when the one before fails (an embedding
   // failure or hexes that stay inverted); the grid offset is a free choice, and another one often
   // avoids a configuration the first cannot complete.
   std::vector<GridOptions> placements{go};
@@ -205,8 +206,11 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     GridOptions centred = go;
     centred.plane_points.clear();
     placements.push_back(centred);
-    // Third: grid planes through the centre of the model's box (half a cell off the centred grid
-    // along the axes with an even number of cells).
+    // Third: the first placement moved by a quarter cell along each axis, so that no vertex (and
+    // no face through vertices) lies on a grid plane or half way between two, where cell centres
+    // sit on the face and the in-out decision is a tie (the shift is set once the spacing is known).
+    placements.push_back(go);
+    // Fourth: grid planes through the centre of the model's box.
     GridOptions through_centre = go;
     Vec3 lo = brep.points.front(), hi = brep.points.front();
     for (const Vec3& p : brep.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
@@ -218,14 +222,19 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   bool fine_tried = false;
   std::optional<Attempt> chosen;
   for (std::size_t pi = 0; pi < placements.size(); ++pi) {
+    if (pi == 2 && chosen) {
+      const double h = chosen->grid->spacing();
+      for (Vec3& p : placements[pi].plane_points) p += chosen->grid->transform().vector_to_model(Vec3::Constant(0.25 * h));
+    }
     Attempt at = run_attempt(cmd, common, brep, query, io, placements[pi], baseline, bar, report, fine, fine_tried);
     const bool better = !chosen || (at.ok && !chosen->ok) || (at.er.ok() && !chosen->er.ok());
     if (better) chosen = std::move(at);
     if (chosen->ok) break;
+    static constexpr const char* kPlacement[] = {"through the vertices", "centred on the box",
+                                                 "a quarter cell off the vertices", "through the box's centre"};
     if (pi + 1 < placements.size())
-      say(common, fmt::format("hexembed: note: the grid {} did not give a valid mesh; trying the grid {}",
-                              pi == 0 ? "through the vertices" : "centred on the box",
-                              pi == 0 ? "centred on the box" : "through the box's centre"));
+      say(common, fmt::format("hexembed: note: the grid {} did not give a valid mesh; trying the grid {}", kPlacement[pi],
+                              kPlacement[pi + 1]));
   }
   bar.finish();
   const Grid& grid = *chosen->grid;
