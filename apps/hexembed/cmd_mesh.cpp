@@ -22,6 +22,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -230,6 +231,10 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     const bool better = !chosen || (at.ok && !chosen->ok) || (at.er.ok() && !chosen->er.ok());
     if (better) chosen = std::move(at);
     if (chosen->ok) break;
+    // A vertex of valence above 6 fails on every placement: no point in trying others.
+    if (std::any_of(chosen->er.failures.begin(), chosen->er.failures.end(),
+                    [](const EntityDiagnostic& d) { return d.kind == "valence"; }))
+      break;
     static constexpr const char* kPlacement[] = {"through the vertices", "centred on the box",
                                                  "a quarter cell off the vertices", "through the box's centre"};
     if (pi + 1 < placements.size())
