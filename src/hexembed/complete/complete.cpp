@@ -2,16 +2,6 @@
 
 namespace hexembed {
 
-namespace {
-
-template <class Options>
-Options with_progress(Options o, const ProgressFn& p) {
-  if (!o.progress) o.progress = p;
-  return o;
-}
-
-}  // namespace
-
 CompleteReport complete_mesh(const BRepQuery& query, HexMesh& mesh, const CompleteOptions& options) {
   CompleteReport report;
   // Step 1: boundary sheets on the staircase mesh (zero thickness until the projection).

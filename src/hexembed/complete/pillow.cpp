@@ -11,6 +11,18 @@ namespace hexembed {
 
 namespace {
 
+/// The hex between face f (oriented out of the hexes that keep the copies) and the copies of its
+/// nodes: the copies as its bottom face, f as its top (VTK order, positive Jacobian).
+template <class CopyMap>
+std::array<Index, 8> hex_on_face(const std::array<Index, 4>& f, const CopyMap& copy) {
+  std::array<Index, 8> hex{};
+  for (std::size_t k = 0; k < 4; ++k) {
+    hex[k] = copy.at(f[k]);
+    hex[k + 4] = f[k];
+  }
+  return hex;
+}
+
 /// Where the copy of boundary node n for volume v starts: a quarter of the way from n to the mean
 /// centre of v's hexes at n (among the first `hex_limit` hexes), so that the sheet has thickness.
 Vec3 inward(const HexMesh& mesh, const Csr& hexes_of, Index n, Index v, std::size_t hex_limit) {
@@ -85,12 +97,7 @@ PillowReport pillow_surfaces(HexMesh& mesh, const PillowOptions& options) {
     for (const Side& s : vs) {
       auto q = mesh.quads[static_cast<std::size_t>(s.quad)];
       if (!s.inner) std::swap(q[1], q[3]);  // the quad's normal points into v: turn it outwards
-      std::array<Index, 8> hex{};
-      for (std::size_t k = 0; k < 4; ++k) {
-        hex[k] = copy.at(q[k]);
-        hex[k + 4] = q[k];
-      }
-      mesh.hexes.push_back(hex);
+      mesh.hexes.push_back(hex_on_face(q, copy));
       mesh.hex_volume.push_back(v);
       ++report.new_hexes;
     }
@@ -285,11 +292,7 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
     // New hexes between each sheet face and its copy; their side faces on the rim's curve edges
     // (edges of exactly one top quad of the layer) are new quads of the surface.
     for (const auto& f : sheet) {
-      std::array<Index, 8> hex{};
-      for (std::size_t k = 0; k < 4; ++k) {
-        hex[k] = copy.at(f[k]);
-        hex[k + 4] = f[k];
-      }
+      const std::array<Index, 8> hex = hex_on_face(f, copy);
       mesh.hexes.push_back(hex);
       mesh.hex_volume.push_back(v);
       ++report.new_hexes;

@@ -15,4 +15,12 @@ using ProgressFn = std::function<bool(std::string_view stage, double fraction)>;
 /// Report progress; throws `Cancelled` if the hook returns false. No-op for an empty hook.
 void report_progress(const ProgressFn& progress, std::string_view stage, double fraction);
 
+/// A stage's options with `fallback` as its hook unless it has one of its own (for pipelines that
+/// pass one hook to the stages they run). `Options` has a `progress` member of type ProgressFn.
+template <class Options>
+Options with_progress(Options options, const ProgressFn& fallback) {
+  if (!options.progress) options.progress = fallback;
+  return options;
+}
+
 }  // namespace hexembed

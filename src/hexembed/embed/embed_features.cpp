@@ -12,12 +12,6 @@ void append(EmbedReport& to, EmbedReport&& from) {
   for (auto& n : from.notes) to.notes.push_back(std::move(n));
 }
 
-template <class T>
-T with_progress(T o, const ProgressFn& p) {
-  if (!o.progress) o.progress = p;
-  return o;
-}
-
 }  // namespace
 
 EmbedReport embed_features(const BRepQuery& query, Embedding& embedding, const FeatureOptions& options) {
