@@ -81,11 +81,11 @@ struct Attempt {
 };
 
 Attempt run_attempt(const MeshCommand& cmd, const CommonOptions& common, const BRep& brep, const BRepQuery& query,
-                    const ImportOptions& io, const GridOptions& go, bool baseline, ProgressBar& bar, RunReport& report,
-                    std::optional<BRep>& fine, bool& fine_tried) {
+                    const ImportOptions& io, Grid grid_in, bool centred, bool baseline, ProgressBar& bar,
+                    RunReport& report, std::optional<BRep>& fine, bool& fine_tried) {
   Attempt at;
-  at.centred = go.plane_points.empty();
-  at.grid = make_grid(used_points(brep), area_normals(brep), go);
+  at.centred = centred;
+  at.grid = std::move(grid_in);
   const Grid& grid = *at.grid;
   require_memory(estimate_grid_bytes(grid.num_cells()),
                  fmt::format("a grid of {}x{}x{} cells", grid.cells()[0], grid.cells()[1], grid.cells()[2]));
@@ -219,6 +219,7 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     placements.push_back(through_centre);
   }
   const bool baseline = cmd.method != "embed";
+  const std::vector<Vec3> grid_points = used_points(brep), grid_normals = area_normals(brep);  // once for all placements
   std::optional<BRep> fine;  // the finer tessellation for projection, made once
   bool fine_tried = false;
   std::optional<Attempt> chosen;
@@ -227,7 +228,8 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
       const double h = chosen->grid->spacing();
       for (Vec3& p : placements[pi].plane_points) p += chosen->grid->transform().vector_to_model(Vec3::Constant(0.25 * h));
     }
-    Attempt at = run_attempt(cmd, common, brep, query, io, placements[pi], baseline, bar, report, fine, fine_tried);
+    Attempt at = run_attempt(cmd, common, brep, query, io, make_grid(grid_points, grid_normals, placements[pi]),
+                             placements[pi].plane_points.empty(), baseline, bar, report, fine, fine_tried);
     const bool better = !chosen || (at.ok && !chosen->ok) || (at.er.ok() && !chosen->er.ok());
     if (better) chosen = std::move(at);
     if (chosen->ok) break;

@@ -120,19 +120,28 @@ std::uint64_t edge_key(Index a, Index b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
 }
 
+/// True when two consecutive edges of `quad` lie on one curve; `edge_curve(a, b)` gives the curve
+/// of mesh edge (a, b) or kNone.
+template <class EdgeCurve>
+bool folds_on_curve(const std::array<Index, 4>& quad, const EdgeCurve& edge_curve) {
+  for (std::size_t k = 0; k < 4; ++k) {
+    const Index c0 = edge_curve(quad[k], quad[(k + 1) % 4]);
+    const Index c1 = edge_curve(quad[(k + 1) % 4], quad[(k + 2) % 4]);
+    if (c0 != kNone && c0 == c1) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 bool quad_folds_on_curve(const HexMesh& mesh, Index q) {
-  const auto& quad = mesh.quads[static_cast<std::size_t>(q)];
-  std::array<Index, 4> on{kNone, kNone, kNone, kNone};  // the curve of each edge of the quad
-  for (std::size_t l = 0; l < mesh.lines.size(); ++l) {
-    const std::uint64_t k = edge_key(mesh.lines[l][0], mesh.lines[l][1]);
-    for (std::size_t e = 0; e < 4; ++e)
-      if (edge_key(quad[e], quad[(e + 1) % 4]) == k) on[e] = mesh.line_curve[l];
-  }
-  for (std::size_t k = 0; k < 4; ++k)
-    if (on[k] != kNone && on[k] == on[(k + 1) % 4]) return true;
-  return false;
+  // One quad: a scan of the lines is enough (pillow_curves builds a lookup for all of them).
+  auto edge_curve = [&](Index a, Index b) {
+    for (std::size_t l = 0; l < mesh.lines.size(); ++l)
+      if (edge_key(mesh.lines[l][0], mesh.lines[l][1]) == edge_key(a, b)) return mesh.line_curve[l];
+    return Index{kNone};
+  };
+  return folds_on_curve(mesh.quads[static_cast<std::size_t>(q)], edge_curve);
 }
 
 PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* surfaces) {
@@ -154,14 +163,8 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
   for (std::size_t q = 0; q < mesh.quads.size(); ++q)
     quads_of[static_cast<std::size_t>(mesh.quad_surface[q])].push_back(static_cast<Index>(q));
   std::vector<bool> folds(static_cast<std::size_t>(topo.num_surfaces()), false);
-  for (std::size_t q = 0; q < mesh.quads.size(); ++q) {
-    const auto& quad = mesh.quads[q];
-    for (std::size_t k = 0; k < 4; ++k) {
-      const Index c0 = edge_curve(quad[k], quad[(k + 1) % 4]);
-      const Index c1 = edge_curve(quad[(k + 1) % 4], quad[(k + 2) % 4]);
-      if (c0 != kNone && c0 == c1) folds[static_cast<std::size_t>(mesh.quad_surface[q])] = true;
-    }
-  }
+  for (std::size_t q = 0; q < mesh.quads.size(); ++q)
+    if (folds_on_curve(mesh.quads[q], edge_curve)) folds[static_cast<std::size_t>(mesh.quad_surface[q])] = true;
 
   // Step 2: the shrink sets, found before anything changes (the layers are disjoint): per surface
   // and side (volume), the hexes with a face on one of its quads.

@@ -227,11 +227,21 @@ SmoothReport smooth_mesh(const BRepQuery& query, HexMesh& mesh, const SmoothOpti
   };
 
   std::int64_t fewest_inverted = std::numeric_limits<std::int64_t>::max();
-  // A tangled start untangles first (the negative determinants before the worst value).
-  if (current_min <= 0.0) {
+  // The phase switches: untangling (the smallest determinant first) and back to quality.
+  auto start_untangling = [&] {
     untangling = true;
     opt.set_untangle(true);
-  }
+    stalled_sweeps = 0;
+  };
+  auto end_untangling = [&] {
+    untangling = false;
+    untangled_once = true;
+    opt.set_untangle(false);
+    stalled_sweeps = 0;
+    best_min = current_min;
+  };
+  // A tangled start untangles first (the negative determinants before the worst value).
+  if (current_min <= 0.0) start_untangling();
 
   // Step 2: sweeps over the nodes of the bad hexes, colour by colour.
   for (int it = 0; it < options.max_iterations && current_min < options.min_quality; ++it) {
@@ -274,17 +284,11 @@ SmoothReport smooth_mesh(const BRepQuery& query, HexMesh& mesh, const SmoothOpti
       // Stalled with inverted hexes left: switch to untangling (the negative determinants first)
       // until none is left, then back to raising the worst value. At most one switch each way.
       if (current_min <= 0.0 && !untangling && !untangled_once) {
-        untangling = true;
-        opt.set_untangle(true);
-        stalled_sweeps = 0;
+        start_untangling();
         continue;
       }
       if (untangling) {
-        untangling = false;
-        untangled_once = true;
-        opt.set_untangle(false);
-        stalled_sweeps = 0;
-        best_min = current_min;
+        end_untangling();
         continue;
       }
       if (current_min < options.min_quality && kicks < options.max_kicks) {
@@ -318,13 +322,7 @@ SmoothReport smooth_mesh(const BRepQuery& query, HexMesh& mesh, const SmoothOpti
       }
       break;
     }
-    if (untangling && current_min > 0.0) {
-      untangling = false;
-      untangled_once = true;
-      opt.set_untangle(false);
-      stalled_sweeps = 0;
-      best_min = current_min;
-    }
+    if (untangling && current_min > 0.0) end_untangling();
   }
   if (kicks > 0 && better_key(best_key, current_key())) {  // a kick made it worse: back to the best
     mesh.nodes = saved_nodes;
