@@ -192,6 +192,7 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     const BRepStats stats = measure_brep(brep, query);
     ResolutionOptions ro;
     ro.cell_budget = cmd.cell_budget;
+    if (!cmd.align && !cmd.centre_grid) ro.plane_points = go.plane_points;  // the model frame is the grid's
     const ResolutionChoice choice = choose_resolution(stats, ro);
     go.cell_size = choice.cell_size;
     say(common, "hexembed: " + choice.reason);

@@ -1,5 +1,7 @@
 #include "hexembed/embed/resolution.hpp"
 
+#include "hexembed/grid/grid.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -37,6 +39,16 @@ ResolutionChoice choose_resolution(const BRepStats& stats, const ResolutionOptio
     why = fmt::format("the cell budget of {} cells (the smallest feature, {:.4g}, would want {:.4g})",
                       options.cell_budget, feature, h);
     h = hi;
+  }
+  // Step 3: a slightly smaller size that puts more vertices on grid planes (never past the budget).
+  if (!options.plane_points.empty() && !out.limited_by_budget) {
+    const CommensurateSize c = commensurate_cell_size(options.plane_points, h, options.max_shrink * h);
+    if (c.cell_size < h && cells_at(c.cell_size) <= static_cast<double>(options.cell_budget)) {
+      why += fmt::format(" ({:.4g}), shrunk so that grid planes pass through {} of the {} vertex coordinates ({} at {:.4g})",
+                         h, c.on_planes, 3 * options.plane_points.size(), points_on_planes(options.plane_points, h), h);
+      h = c.cell_size;
+      out.commensurate = true;
+    }
   }
   out.cell_size = h;
   out.estimated_cells = static_cast<std::int64_t>(cells_at(h));

@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <utility>
 
 namespace hexembed {
 
@@ -249,8 +251,11 @@ std::uint64_t estimate_grid_bytes(std::int64_t cells) {
   return static_cast<std::uint64_t>(cells) * 5ULL;
 }
 
-double plane_snap_shift(std::vector<double> coords, double base, double h) {
-  if (coords.empty() || !(h > 0)) return 0.0;
+namespace {
+
+/// The offset of grid planes `base + k h` shared by the most of `coords` (within 1e-6 h):
+/// {how many, the shift in (-h/2, h/2]}; ties go to the smallest shift.
+std::pair<std::size_t, double> best_plane_offset(const std::vector<double>& coords, double base, double h) {
   // Step 1: each coordinate's offset from the planes, as a fraction of a cell in [0, 1).
   const double tol = 1e-6;
   std::vector<double> frac;
@@ -279,9 +284,71 @@ double plane_snap_shift(std::vector<double> coords, double base, double h) {
       best_shift = shift;
     }
   }
+  return {best_count, best_shift};
+}
+
+}  // namespace
+
+double plane_snap_shift(std::vector<double> coords, double base, double h) {
+  if (coords.empty() || !(h > 0)) return 0.0;
+  const auto [count, shift] = best_plane_offset(coords, base, h);
   // A single coordinate per offset: nothing to gain; keep the planes where they are.
-  if (best_count < 2) return 0.0;
-  return best_shift;
+  return count < 2 ? 0.0 : shift;
+}
+
+std::size_t points_on_planes(const std::vector<Vec3>& points, double h) {
+  if (points.empty() || !(h > 0)) return 0;
+  std::size_t total = 0;
+  std::vector<double> coords(points.size());
+  for (int a = 0; a < 3; ++a) {
+    for (std::size_t i = 0; i < points.size(); ++i) coords[i] = points[i][a];
+    total += best_plane_offset(coords, 0.0, h).first;
+  }
+  return total;
+}
+
+CommensurateSize commensurate_cell_size(const std::vector<Vec3>& points, double h_max, double h_min) {
+  CommensurateSize out{h_max, points_on_planes(points, h_max)};
+  if (points.empty() || !(h_max > 0) || !(h_min > 0) || h_min > h_max) return out;
+  // Step 1: per axis, the distinct coordinates (points closer than 1e-6 h_max along the axis are
+  // one), at most 64 of them, evenly picked.
+  constexpr std::size_t kMaxDistinct = 64;
+  constexpr std::size_t kMaxCandidates = 4000;
+  std::vector<double> candidates;
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> c;
+    c.reserve(points.size());
+    for (const Vec3& p : points) c.push_back(p[a]);
+    std::sort(c.begin(), c.end());
+    std::vector<double> distinct;
+    for (double x : c)
+      if (distinct.empty() || x - distinct.back() > 1e-6 * h_max) distinct.push_back(x);
+    if (distinct.size() > kMaxDistinct) {
+      std::vector<double> picked;
+      for (std::size_t i = 0; i < kMaxDistinct; ++i) picked.push_back(distinct[i * (distinct.size() - 1) / (kMaxDistinct - 1)]);
+      distinct.swap(picked);
+    }
+    // Step 2: every gap between consecutive distinct coordinates divided into k cells, where that
+    // cell size lies in [h_min, h_max]: the sizes that put both ends of the gap on planes.
+    for (std::size_t i = 1; i < distinct.size() && candidates.size() < kMaxCandidates; ++i) {
+      const double g = distinct[i] - distinct[i - 1];
+      for (double k = std::max(1.0, std::ceil(g / h_max)); k <= std::floor(g / h_min) && candidates.size() < kMaxCandidates;
+           k += 1.0)
+        candidates.push_back(g / k);
+    }
+  }
+  // Step 3: the candidate that puts the most coordinates on planes; ties to the larger size (fewer
+  // cells). Sorted and deduplicated first, so the result does not depend on the points' order.
+  std::sort(candidates.begin(), candidates.end(), std::greater<>());
+  candidates.erase(std::unique(candidates.begin(), candidates.end(),
+                               [&](double x, double y) { return std::abs(x - y) <= 1e-9 * h_max; }),
+                   candidates.end());
+  for (double h : candidates) {
+    if (h > h_max || h < h_min) continue;
+    const std::size_t n = points_on_planes(points, h);
+    if (n > out.on_planes) out = {h, n};
+  }
+  return out;
 }
 
 Grid make_grid(const std::vector<Vec3>& points, const std::vector<Vec3>& area_normals, const GridOptions& options) {

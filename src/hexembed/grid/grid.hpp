@@ -134,6 +134,24 @@ struct GridOptions {
 /// agree modulo h and none is already on a plane). Model units.
 double plane_snap_shift(std::vector<double> coords, double base, double h);
 
+/// How many of the 3 n coordinates of `points` lie on a grid plane of spacing `h` (model units)
+/// when each axis is shifted as `plane_snap_shift` would shift it (points given in the grid's frame).
+std::size_t points_on_planes(const std::vector<Vec3>& points, double h);
+
+/// A cell size and how many point coordinates it puts on grid planes.
+struct CommensurateSize {
+  double cell_size = 0.0;     ///< model units
+  std::size_t on_planes = 0;  ///< as counted by `points_on_planes`
+};
+
+/// The cell size in [h_min, h_max] (model units) that puts the most coordinates of `points` (the
+/// B-Rep vertices, in the grid's frame) on grid planes, ties to the largest; `h_max` unless a smaller
+/// size puts strictly more on planes. Candidates are the gaps between consecutive distinct
+/// coordinates along each axis divided into whole cells. For blocky models and assemblies a size
+/// that divides every gap puts every vertex on a node and every axis-parallel face on a grid plane,
+/// where the embedding of section 4 has no ties to break. Never throws; `h_max` for empty input.
+CommensurateSize commensurate_cell_size(const std::vector<Vec3>& points, double h_max, double h_min);
+
 /// The grid over `points` (model units) with the transform chosen by `options.align`.
 /// `area_normals`: area-weighted triangle normals of the model (used by alignment; may be empty).
 /// Throws InvalidInput for no points, non-finite input, neither or both of cell_size/cells, a

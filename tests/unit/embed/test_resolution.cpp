@@ -52,3 +52,25 @@ TEST(Resolution, BudgetCapsTheCellCount) {
   EXPECT_EQ(c.estimated_cells, static_cast<std::int64_t>(cells_in_box(s.box.size(), c.cell_size)));
   EXPECT_NE(c.reason.find("budget"), std::string::npos) << c.reason;
 }
+
+TEST(Resolution, ShrinksToPutTheVerticesOnGridPlanes) {
+  // two_boxes: 4 x 2 x 2 with faces at y = 0.5 and 1.5; 20 cells along x gives 0.2, where those
+  // faces sit half way between grid planes; 1/6 puts every vertex on a node.
+  const auto s = stats_of(Vec3(4, 2, 2), 0.5);
+  ResolutionOptions o;
+  for (double x : {0.0, 2.0, 4.0})
+    for (double y : {0.0, 0.5, 1.5, 2.0})
+      for (double z : {0.0, 2.0}) o.plane_points.emplace_back(x, y, z);
+  const auto c = choose_resolution(s, o);
+  EXPECT_NEAR(c.cell_size, 1.0 / 6, 1e-12);
+  EXPECT_TRUE(c.commensurate);
+  EXPECT_NE(c.reason.find("vertex coordinates"), std::string::npos) << c.reason;
+  // Not below max_shrink of the feature size, and not when the budget already limits the size.
+  o.max_shrink = 0.9;
+  EXPECT_DOUBLE_EQ(choose_resolution(s, o).cell_size, 0.2);
+  o.max_shrink = 0.8;
+  o.cell_budget = 1000;
+  const auto b = choose_resolution(s, o);
+  EXPECT_TRUE(b.limited_by_budget);
+  EXPECT_FALSE(b.commensurate);
+}

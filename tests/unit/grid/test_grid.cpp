@@ -404,6 +404,43 @@ TEST(PlaneSnapShift, TableOfCases) {
   }
 }
 
+// points_on_planes / commensurate_cell_size: a cell size that divides the gaps between vertex planes.
+TEST(CommensurateCellSize, TableOfCases) {
+  struct Case {
+    const char* what;
+    std::vector<Vec3> points;
+    double h_max, h_min, expected;
+  };
+  auto grid_of = [](std::vector<double> xs, std::vector<double> ys, std::vector<double> zs) {
+    std::vector<Vec3> p;
+    for (double x : xs)
+      for (double y : ys)
+        for (double z : zs) p.emplace_back(x, y, z);
+    return p;
+  };
+  const std::vector<Case> cases = {
+      {"empty", {}, 0.2, 0.16, 0.2},
+      {"already commensurate", grid_of({0, 2, 4}, {0, 2}, {0, 2}), 0.2, 0.16, 0.2},
+      {"two_boxes: y faces at 0.5 and 1.5 need 1/6", grid_of({0, 2, 4}, {0, 0.5, 1.5, 2}, {0, 2}), 0.2, 0.16, 1.0 / 6},
+      {"no candidate in the range: unchanged", grid_of({0, 1}, {0, 0.37}, {0, 1}), 0.2, 0.19, 0.2},
+      {"the largest of the sizes that put all on planes", grid_of({0, 3}, {0, 1.2}, {0, 0.6}), 0.35, 0.1, 0.3},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    const CommensurateSize r = commensurate_cell_size(c.points, c.h_max, c.h_min);
+    EXPECT_NEAR(r.cell_size, c.expected, 1e-12);
+    EXPECT_EQ(r.on_planes, points_on_planes(c.points, r.cell_size));
+    EXPECT_GE(r.on_planes, points_on_planes(c.points, c.h_max)) << "never fewer on planes than at h_max";
+  }
+  // Every vertex coordinate of two_boxes on a plane at 1/6, not at 0.2 (y = 0.5 sits half way).
+  const auto tb = grid_of({0, 2, 4}, {0, 0.5, 1.5, 2}, {0, 2});
+  EXPECT_EQ(points_on_planes(tb, 1.0 / 6), 3 * tb.size());
+  EXPECT_LT(points_on_planes(tb, 0.2), 3 * tb.size());
+  // The order of the points does not matter.
+  std::vector<Vec3> rev(tb.rbegin(), tb.rend());
+  EXPECT_EQ(commensurate_cell_size(rev, 0.2, 0.16).cell_size, commensurate_cell_size(tb, 0.2, 0.16).cell_size);
+}
+
 TEST(MakeGrid, PlanesPassThroughTheMostVertices) {
   // A box whose sides are not whole numbers of cells: per axis, one of its two faces (4 vertices
   // each) can lie on a grid plane; the centred grid puts neither there.
