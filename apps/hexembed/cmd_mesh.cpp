@@ -188,8 +188,8 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     for (VertexId v = 0; v < brep.num_vertices(); ++v) go.plane_points.push_back(brep.vertex_point(v));
   go.cell_size = cmd.cell_size;
   go.cells = cmd.cells;
+  const BRepStats stats = measure_brep(brep, query);  // features: for the resolution and the warnings
   if (go.cell_size <= 0 && go.cells <= 0) {
-    const BRepStats stats = measure_brep(brep, query);
     ResolutionOptions ro;
     ro.cell_budget = cmd.cell_budget;
     if (!cmd.align && !cmd.centre_grid) ro.plane_points = go.plane_points;  // the model frame is the grid's
@@ -287,6 +287,21 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
                      {"reason", d.reason},
                      {"suggested_cell_size", d.suggested_cell_size}});
   report.data()["diagnostics"] = diags;
+  // Features smaller than a cell (a cell budget or a user's size above the feature rule): the
+  // embedding keeps the topology where it succeeds, but such an entity may be one or two grid
+  // entities wide, or fall onto the nodes of its neighbour. Named, with the size that would capture
+  // them (two cells across, as the default resolution wants).
+  const std::vector<FeatureSize> small = features_below(stats, grid.spacing());
+  {
+    std::vector<nlohmann::json> js;
+    for (const FeatureSize& f : small)
+      js.push_back({{"entity", fmt::format("{} {}", dim_name(f.a.dim), f.a.id)},
+                    {"kind", f.kind},
+                    {"size", f.size},
+                    {"where", {f.where.x(), f.where.y(), f.where.z()}},
+                    {"suggested_cell_size", 0.5 * f.size}});
+    report.data()["features_below_cell"] = js;
+  }
   report.data()["quality"] = {{"min_scaled_jacobian", quality.min_scaled_jacobian},
                               {"mean_scaled_jacobian", quality.mean_scaled_jacobian},
                               {"max_condition", quality.max_condition},
@@ -339,6 +354,17 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
                             cr->pillow.new_hexes, cr->smooth.iterations, cr->smooth.initial_min, quality.min_scaled_jacobian,
                             cr->smooth.reached ? "reached" : "below", cmd.min_quality));
     for (const auto& n : cr->project.notes) say(common, "hexembed: note: " + n);
+  }
+  if (!small.empty()) {
+    std::string list;
+    constexpr std::size_t kShown = 6;
+    for (std::size_t i = 0; i < std::min(small.size(), kShown); ++i)
+      list += fmt::format("{}{} {} ({}, {:.3g}: --cell-size {:.3g})", i ? "; " : "", dim_name(small[i].a.dim), small[i].a.id,
+                          small[i].kind, small[i].size, 0.5 * small[i].size);
+    say(common, fmt::format("hexembed: warning: {} entities have features smaller than the cell ({:.4g}); their shape is "
+                            "not resolved: {}{}",
+                            small.size(), grid.spacing(), list,
+                            small.size() > kShown ? fmt::format("; {} more in the report", small.size() - kShown) : ""));
   }
   say(common, fmt::format("hexembed: scaled Jacobian min {:.3f} mean {:.3f}; condition max {:.3g}; edge ratio max {:.3g}",
                           quality.min_scaled_jacobian, quality.mean_scaled_jacobian, quality.max_condition,

@@ -16,13 +16,8 @@ namespace hexembed {
 
 namespace {
 
-/// Orders candidate features: smaller size first, then a fixed order of the entities involved, so
-/// the result does not depend on the thread count.
-bool smaller(const FeatureSize& x, const FeatureSize& y) {
-  if (x.size != y.size) return x.size < y.size;
-  return std::tuple(static_cast<int>(x.a.dim), x.a.id, static_cast<int>(x.b.dim), x.b.id) <
-         std::tuple(static_cast<int>(y.a.dim), y.a.id, static_cast<int>(y.b.dim), y.b.id);
-}
+/// Orders candidate features (see smaller_feature): the result does not depend on the thread count.
+bool smaller(const FeatureSize& x, const FeatureSize& y) { return smaller_feature(x, y); }
 
 /// The point at half the arc length of a curve.
 Vec3 curve_midpoint(const BRep& brep, CurveId c, double length) {
@@ -58,7 +53,7 @@ std::vector<std::vector<SurfaceId>> surface_neighbours(const BRep& brep) {
 /// wall: -n into `inner`, +n into `outer`) and into the outside (narrow gap: +n when `outer` is
 /// kNone). The first crossing beyond the triangle counts if it lies on a surface that is not the
 /// source's curve neighbour (a neighbour is reached across a corner, not across the material).
-FeatureSize ray_features(const BRep& brep, const BRepQuery& query, double diag) {
+std::vector<FeatureSize> ray_features(const BRep& brep, const BRepQuery& query, double diag) {
   const auto nb = surface_neighbours(brep);
   const double t_min = 1e-9 * diag;
   FeatureSize none;
@@ -69,9 +64,10 @@ FeatureSize ray_features(const BRep& brep, const BRepQuery& query, double diag) 
   for (std::size_t s = 0; s < brep.surfaces.size(); ++s) offset[s + 1] = offset[s] + brep.surfaces[s].triangles.size();
   constexpr std::size_t kChunk = 4096;
   const std::size_t chunks = (offset.back() + kChunk - 1) / kChunk;
-  std::vector<FeatureSize> per_chunk(chunks, none);
+  // Per chunk, the best candidate of each surface it touches (a chunk spans few surfaces).
+  std::vector<std::map<SurfaceId, FeatureSize>> per_chunk(chunks);
   tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t ci) {
-    FeatureSize local = none;
+    std::map<SurfaceId, FeatureSize> local;
     const std::size_t end = std::min(offset.back(), (ci + 1) * kChunk);
     std::size_t si =
         static_cast<std::size_t>(std::upper_bound(offset.begin(), offset.end(), ci * kChunk) - offset.begin()) - 1;
@@ -101,19 +97,35 @@ FeatureSize ray_features(const BRep& brep, const BRepQuery& query, double diag) 
         f.a = {Dim::Surface, s};
         f.b = {Dim::Surface, hit.surface};
         f.kind = entered == kNone ? "narrow gap" : "thin wall";
-        if (smaller(f, local)) local = f;
+        auto [it, fresh] = local.try_emplace(s, f);
+        if (!fresh && smaller(f, it->second)) it->second = f;
       }
     }
-    per_chunk[ci] = local;
+    per_chunk[ci] = std::move(local);
   });
-  FeatureSize best = none;
-  for (const FeatureSize& f : per_chunk) {
-    if (smaller(f, best)) best = f;
-  }
+  std::vector<FeatureSize> best(brep.surfaces.size(), none);
+  for (const auto& chunk : per_chunk)
+    for (const auto& [s, f] : chunk)
+      if (smaller(f, best[static_cast<std::size_t>(s)])) best[static_cast<std::size_t>(s)] = f;
   return best;
 }
 
 }  // namespace
+
+bool smaller_feature(const FeatureSize& x, const FeatureSize& y) {
+  if (x.size != y.size) return x.size < y.size;
+  return std::tuple(static_cast<int>(x.a.dim), x.a.id, static_cast<int>(x.b.dim), x.b.id) <
+         std::tuple(static_cast<int>(y.a.dim), y.a.id, static_cast<int>(y.b.dim), y.b.id);
+}
+
+std::vector<FeatureSize> features_below(const BRepStats& stats, double size) {
+  std::vector<FeatureSize> out;
+  for (const FeatureSize& f : stats.features) {
+    if (!(f.size < size)) break;  // sorted
+    out.push_back(f);
+  }
+  return out;
+}
 
 Index vertex_valence(const BRep& brep, VertexId v) {
   Index n = 0;
@@ -137,15 +149,18 @@ BRepStats measure_brep(const BRep& brep, const BRepQuery& query) {
   for (VolumeId v = 0; v < brep.num_volumes(); ++v) st.total_volume += enclosed_volume(brep, v);
   for (const Surface& s : brep.surfaces) st.triangles += static_cast<Index>(s.triangles.size());
 
-  // Smallest feature: shortest curve, then thin walls and narrow gaps.
+  // Features per entity: each curve's length; each surface's narrow width, thinnest wall or
+  // narrowest gap (the smallest of them). The smallest of all is the model's smallest feature.
   FeatureSize best;
   best.size = std::numeric_limits<double>::infinity();
+  std::vector<FeatureSize> per_surface(brep.surfaces.size(), best);
   for (CurveId c = 0; c < brep.num_curves(); ++c) {
     FeatureSize f;
     f.size = curve_length(brep, c);
     f.where = curve_midpoint(brep, c, f.size);
     f.a = {Dim::Curve, c};
     f.kind = "short curve";
+    if (std::isfinite(f.size)) st.features.push_back(f);
     if (smaller(f, best)) best = f;
   }
   // Narrow surfaces: the width w of the rectangle with the surface's area A and perimeter P
@@ -171,10 +186,17 @@ BRepStats measure_brep(const BRep& brep, const BRepQuery& query) {
     f.where = brep.points[static_cast<std::size_t>(rim_point)];
     f.a = {Dim::Surface, s};
     f.kind = "narrow surface";
+    per_surface[static_cast<std::size_t>(s)] = f;
     if (smaller(f, best)) best = f;
   }
-  const FeatureSize rays = ray_features(brep, query, st.diagonal);
-  if (smaller(rays, best)) best = rays;
+  const std::vector<FeatureSize> rays = ray_features(brep, query, st.diagonal);
+  for (std::size_t s = 0; s < rays.size(); ++s) {
+    if (smaller(rays[s], per_surface[s])) per_surface[s] = rays[s];
+    if (smaller(rays[s], best)) best = rays[s];
+  }
+  for (const FeatureSize& f : per_surface)
+    if (std::isfinite(f.size)) st.features.push_back(f);
+  std::sort(st.features.begin(), st.features.end(), smaller);
   if (std::isfinite(best.size)) st.smallest_feature = best;
   return st;
 }

@@ -26,6 +26,10 @@ struct BRepStats {
   Index max_vertex_valence = 0;  ///< curves meeting at a vertex (a closed curve counts twice)
   VertexId max_valence_vertex = kNone;
   FeatureSize smallest_feature;  ///< smallest over short curves, thin walls, narrow gaps
+  /// The smallest feature of each curve (its length) and of each surface (the smaller of its
+  /// narrow-surface width and its thinnest wall or narrowest gap), sorted by `smaller_feature`;
+  /// features.front() is `smallest_feature`. What diagnostics name when the cell size is too large.
+  std::vector<FeatureSize> features;
   double total_volume = 0.0;
   Index triangles = 0;
 };
@@ -41,6 +45,14 @@ struct BRepStats {
 /// O(T) rays for T triangles, in parallel over fixed chunks (same result for any thread count).
 /// `query` must have been built on `brep`. An empty model gives a default (size 0) feature.
 BRepStats measure_brep(const BRep& brep, const BRepQuery& query);
+
+/// The order of features: smaller size first, ties by (dimension, id) of a, then of b.
+bool smaller_feature(const FeatureSize& x, const FeatureSize& y);
+
+/// The features of `stats.features` smaller than `size` (model units), smallest first: the
+/// entities a grid of that cell size may merge or lose (paper section 4: cells must be smaller than
+/// the smallest feature).
+std::vector<FeatureSize> features_below(const BRepStats& stats, double size);
 
 /// Number of curve ends at vertex v (its valence in the paper's sense: curves to pair with grid edges).
 Index vertex_valence(const BRep& brep, VertexId v);

@@ -348,11 +348,17 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
     }
   };
   advance(front);
+  // The contact each surface is (its two sides), so that an assembly's report names the volumes.
+  auto sides = [&](SurfaceId s) {
+    const Surface& surf = brep.surfaces[static_cast<std::size_t>(s)];
+    auto name = [](VolumeId v) { return v == kNone ? std::string("outside") : fmt::format("volume {}", v); };
+    return fmt::format("{} | {}", name(surf.inner), name(surf.outer));
+  };
   for (const auto& [pair, f] : leaks) {
     report.fail(grid, {Dim::Surface, pair.first}, "leak", grid.face_center(f),
-         fmt::format("its faces meet those of surface {} away from any curve between them (a gap or wall "
+         fmt::format("its faces ({}) meet those of surface {} ({}) away from any curve between them (a gap or wall "
                      "thinner than a cell, or a curve that could not be embedded)",
-                     pair.second));
+                     sides(pair.first), pair.second, sides(pair.second)));
   }
   report_progress(options.progress, "surfaces", 0.8);
 

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace hexembed {
@@ -105,6 +106,33 @@ TEST(Measure, ValenceOfAssembly) {
   }
   EXPECT_NEAR(st.total_volume, 2.0, 1e-12);
   EXPECT_NEAR(st.smallest_feature.size, 1.0, 1e-12);
+}
+
+
+TEST(Measure, FeaturesPerEntitySortedAndBelowACellSize) {
+  // The cavity box: outer walls 0.05 (x), 0.1 (y, z) thick; curves 3 (outer) and 2.75..2.8 (cavity).
+  const BRep b =
+      append(box_brep(Vec3(0, 0, 0), Vec3(3, 3, 3), 3), box_brep(Vec3(0.05, 0.1, 0.1), Vec3(2.8, 2.9, 2.9), 3), true);
+  const BRepQuery q(b);
+  const BRepStats st = measure_brep(b, q);
+  // One feature per curve and per surface, sorted, the first being the smallest feature.
+  ASSERT_EQ(st.features.size(), static_cast<std::size_t>(b.num_curves() + b.num_surfaces()));
+  EXPECT_TRUE(std::is_sorted(st.features.begin(), st.features.end(), smaller_feature));
+  EXPECT_EQ(st.features.front().a, st.smallest_feature.a);
+  EXPECT_DOUBLE_EQ(st.features.front().size, st.smallest_feature.size);
+  // Below 0.075: the two x walls (outer x = 0 and cavity x = 0.05), nothing else.
+  const auto thin = features_below(st, 0.075);
+  ASSERT_EQ(thin.size(), 2u);
+  for (const FeatureSize& f : thin) {
+    EXPECT_EQ(f.kind, "thin wall");
+    EXPECT_NEAR(f.size, 0.05, 1e-12);
+  }
+  // Below 0.15: also the four walls 0.1 thick (y = 0 | 0.1, y = 2.9 | 3 and the same in z), two
+  // surfaces each; the x = 2.8 | 3 wall is 0.2 thick.
+  EXPECT_EQ(features_below(st, 0.15).size(), 10u);
+  EXPECT_TRUE(features_below(st, 0.01).empty());
+  // Every entity is listed below a size larger than the model.
+  EXPECT_EQ(features_below(st, 100.0).size(), st.features.size());
 }
 
 }  // namespace
