@@ -247,6 +247,13 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   bar.finish();
   const Grid& grid = *chosen->grid;
   const EmbedReport& er = chosen->er;
+  // The diagnostics with the size to suggest: the smaller of the embedding's (half the cell) and
+  // half the entity's own feature (two cells across it).
+  std::vector<EntityDiagnostic> diagnostics = er.failures;
+  for (EntityDiagnostic& d : diagnostics) {
+    const double f = feature_of(brep, stats, d.entity);
+    if (d.suggested_cell_size > 0 && std::isfinite(f) && 0.5 * f < d.suggested_cell_size) d.suggested_cell_size = 0.5 * f;
+  }
   const HexMesh& mesh = chosen->mesh;
   const VerifyReport& vr = chosen->vr;
   const std::optional<CompleteReport>& cr = chosen->cr;
@@ -280,7 +287,7 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
                              {"quads", mesh.quads.size()}, {"lines", mesh.lines.size()}};
   report.data()["verify"] = {{"ok", vr.ok()}, {"failures", vr.failures}, {"figures", vr.figures}};
   std::vector<nlohmann::json> diags;
-  for (const auto& d : er.failures)
+  for (const auto& d : diagnostics)
     diags.push_back({{"entity", fmt::format("{} {}", dim_name(d.entity.dim), d.entity.id)},
                      {"kind", d.kind},
                      {"where", {d.where.x(), d.where.y(), d.where.z()}},
@@ -321,7 +328,7 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   if (!cmd.report.empty()) report.write(cmd.report);
 
   // Per-entity diagnostics: always on stderr (even with --quiet) when meshing failed.
-  for (const auto& d : er.failures) {
+  for (const auto& d : diagnostics) {
     std::fputs(fmt::format("hexembed: {} {}: {} at ({:.4g}, {:.4g}, {:.4g}): {}{}\n", dim_name(d.entity.dim), d.entity.id,
                            d.kind, d.where.x(), d.where.y(), d.where.z(), d.reason,
                            d.suggested_cell_size > 0 ? fmt::format(" (try --cell-size {:.3g})", d.suggested_cell_size)

@@ -127,6 +127,27 @@ std::vector<FeatureSize> features_below(const BRepStats& stats, double size) {
   return out;
 }
 
+double feature_of(const BRep& brep, const BRepStats& stats, EntityRef entity) {
+  // Step 1: the curves and surfaces whose features count for the entity.
+  std::vector<EntityRef> parts;
+  if (entity.dim == Dim::Vertex && entity.id >= 0 && entity.id < brep.num_vertices()) {
+    for (CurveId c : brep.vertices[static_cast<std::size_t>(entity.id)].curves) {
+      parts.push_back({Dim::Curve, c});
+      for (SurfaceId s : brep.curves[static_cast<std::size_t>(c)].surfaces) parts.push_back({Dim::Surface, s});
+    }
+  } else if (entity.dim == Dim::Volume && entity.id >= 0 && entity.id < brep.num_volumes()) {
+    for (const SurfaceUse& u : brep.volumes[static_cast<std::size_t>(entity.id)].surfaces)
+      parts.push_back({Dim::Surface, u.surface});
+  } else {
+    parts.push_back(entity);
+  }
+  // Step 2: the smallest of their features.
+  double best = std::numeric_limits<double>::infinity();
+  for (const FeatureSize& f : stats.features)
+    if (std::find(parts.begin(), parts.end(), f.a) != parts.end()) best = std::min(best, f.size);
+  return best;
+}
+
 Index vertex_valence(const BRep& brep, VertexId v) {
   Index n = 0;
   for (CurveId c : brep.vertices[v].curves) {

@@ -54,6 +54,11 @@ bool smaller_feature(const FeatureSize& x, const FeatureSize& y);
 /// the smallest feature).
 std::vector<FeatureSize> features_below(const BRepStats& stats, double size);
 
+/// The feature size (model units) of an entity from `stats.features`: a curve's or surface's own,
+/// a vertex's the smallest of its curves' and surfaces', a volume's the smallest of its surfaces';
+/// infinity when none is known. For a diagnostic's suggested cell size (half of it).
+double feature_of(const BRep& brep, const BRepStats& stats, EntityRef entity);
+
 /// Number of curve ends at vertex v (its valence in the paper's sense: curves to pair with grid edges).
 Index vertex_valence(const BRep& brep, VertexId v);
 

@@ -135,5 +135,20 @@ TEST(Measure, FeaturesPerEntitySortedAndBelowACellSize) {
   EXPECT_EQ(features_below(st, 100.0).size(), st.features.size());
 }
 
+
+TEST(Measure, FeatureOfAnEntity) {
+  const BRep b = box_brep(Vec3(0, 0, 0), Vec3(1, 2, 3), 2);
+  const BRepQuery q(b);
+  const BRepStats st = measure_brep(b, q);
+  for (CurveId c = 0; c < b.num_curves(); ++c) EXPECT_NEAR(feature_of(b, st, {Dim::Curve, c}), curve_length(b, c), 1e-12);
+  // A vertex: the smallest of its curves (1, 2, 3) and of its surfaces (each 1 wide or 1 thick).
+  for (VertexId v = 0; v < b.num_vertices(); ++v) EXPECT_NEAR(feature_of(b, st, {Dim::Vertex, v}), 1.0, 1e-12);
+  // The volume: its thinnest direction (x, 1).
+  EXPECT_NEAR(feature_of(b, st, {Dim::Volume, 0}), 1.0, 1e-12);
+  // The 2 x 3 faces (x = 0 and x = 1): 1 thick across the material, 2 wide.
+  for (SurfaceId s = 0; s < b.num_surfaces(); ++s) EXPECT_LE(feature_of(b, st, {Dim::Surface, s}), 2.0 + 1e-12);
+  EXPECT_TRUE(std::isinf(feature_of(b, st, {Dim::Curve, 999})));
+}
+
 }  // namespace
 }  // namespace hexembed
