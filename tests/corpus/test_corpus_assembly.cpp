@@ -1,0 +1,68 @@
+// Corpus tier: assemblies (paper section 6) at the resolution the tool picks itself, base and final
+// stage, made by the hexembed command and judged by the independent ../shared/tools/hexcheck.py
+// (which imprints the CAD solids itself): one volume per solid, every interface a surface bounded
+// by the right curves; the final mesh with a minimum scaled Jacobian of 0.2. Skips with a message
+// when ../shared or the Python oracles are absent.
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <cctype>
+#include <fstream>
+#include <string>
+#include <tuple>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// (model path under ../shared/models, stage)
+class AssemblyModel : public ::testing::TestWithParam<std::tuple<const char*, const char*>> {};
+
+/// The number of volume entities in an MSH 4.1 file's $Entities (its first line: counts of points,
+/// curves, surfaces, volumes).
+int msh_volume_entities(const fs::path& msh) {
+  std::ifstream in(msh);
+  std::string line;
+  while (std::getline(in, line))
+    if (line == "$Entities") break;
+  int np = -1, nc = -1, ns = -1, nv = -1;
+  in >> np >> nc >> ns >> nv;
+  return nv;
+}
+
+TEST_P(AssemblyModel, PassesHexcheckAtTheDefaultResolution) {
+  const auto [name, stage] = GetParam();
+  const fs::path model = hexembed::test::shared_model(name);
+  if (model.empty()) GTEST_SKIP() << "../shared/models/" << name << " absent";
+  if (!hexembed::test::have_python_oracles()) GTEST_SKIP() << "/usr/bin/python3 lacks gmsh/numpy/scipy for hexcheck.py";
+  const fs::path dir = hexembed::test::temp_dir(std::string("assembly_") + fs::path(name).stem().string() + "_" + stage);
+  const fs::path msh = dir / "m.msh";
+  const std::string exe = std::string(HEXEMBED_BINARY_DIR) + "/hexembed";
+  std::string out;
+  const int rc = hexembed::test::run_command(
+      exe + " mesh " + model.string() + " --stage " + stage + " -o " + msh.string() + " -q", &out);
+  ASSERT_EQ(rc, 0) << out;
+  // More than one block: the mesh is an assembly's, not one merged volume.
+  EXPECT_GE(msh_volume_entities(msh), 2);
+  const std::string thresholds = std::string(stage) == "final" ? " --min-sj 0.2" : "";
+  const int hc = hexembed::test::run_command("/usr/bin/python3 " + hexembed::test::hexcheck_path().string() + " " +
+                                                 msh.string() + " --cad " + model.string() + thresholds,
+                                             &out);
+  EXPECT_EQ(hc, 0) << out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Assemblies, AssemblyModel,
+    ::testing::Combine(::testing::Values("paper/two_boxes.step", "paper/sandwich3.step", "paper/eight_cubes.step",
+                                         "paper/rod_in_block.step", "visible/c2d_test_two_joined_cubes.brep"),
+                       ::testing::Values("base", "final")),
+    [](const ::testing::TestParamInfo<AssemblyModel::ParamType>& info) {
+      std::string n = fs::path(std::get<0>(info.param)).stem().string() + "_" + std::get<1>(info.param);
+      for (char& ch : n)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      return n;
+    });
+
+}  // namespace
