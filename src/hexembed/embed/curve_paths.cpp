@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -20,6 +21,32 @@
 namespace hexembed {
 
 namespace {
+
+/// The volume of cell c for the junction test: kNone for outside (no cell, excluded, undecided).
+VolumeId side_of(const Embedding& embedding, GridIndex c) {
+  if (c == kNoGrid) return kNone;
+  const VolumeId v = embedding.cell_owner(c);
+  return v >= 0 ? v : kNone;
+}
+
+/// True when, for every pair (a, b) (a < b, kNone = outside), two face-adjacent cells around grid
+/// edge `edge` (Grid::edge_cells is cyclic) lie in a and b: the edge is on every one of the
+/// interfaces the pairs name.
+bool separates_all(const Embedding& embedding, GridIndex edge, const std::vector<std::pair<VolumeId, VolumeId>>& pairs) {
+  const auto cells = embedding.grid().edge_cells(edge);
+  std::array<VolumeId, 4> side{};
+  for (int q = 0; q < 4; ++q) side[static_cast<std::size_t>(q)] = side_of(embedding, cells[static_cast<std::size_t>(q)]);
+  for (const auto& [a, b] : pairs) {
+    bool found = false;
+    for (int q = 0; q < 4 && !found; ++q) {
+      const VolumeId x = side[static_cast<std::size_t>(q)], y = side[static_cast<std::size_t>((q + 1) % 4)];
+      found = std::min(x, y) == a && std::max(x, y) == b;
+    }
+    if (!found) return false;
+  }
+  return true;
+}
+
 
 /// Direction d in 0..5: +x, -x, +y, -y, +z, -z.
 int dir_axis(int d) { return d / 2; }
@@ -326,9 +353,21 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
       if (options.on_boundary && !cv.surfaces.empty()) {
         const Surface& s0 = brep.surfaces[static_cast<std::size_t>(cv.surfaces[0])];
         const VolumeId v = s0.inner != kNone ? s0.inner : s0.outer;
-        allowed = [&embedding, v](GridIndex edge) {
+        // The pairs of volumes the curve's surfaces separate (kNone: outside). In an assembly a
+        // curve where three or four volumes meet must lie where all of them meet, not merely on
+        // one volume's boundary: a chain beside the junction lets the front of one surface run
+        // past the curve onto the next (section 6).
+        std::vector<std::pair<VolumeId, VolumeId>> pairs;
+        for (SurfaceId sid : cv.surfaces) {
+          const Surface& sf = brep.surfaces[static_cast<std::size_t>(sid)];
+          pairs.emplace_back(std::min(sf.inner, sf.outer), std::max(sf.inner, sf.outer));
+        }
+        std::sort(pairs.begin(), pairs.end());
+        pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+        allowed = [&embedding, v, pairs](GridIndex edge) {
           int first = 0, count = 0;
-          return boundary_run(embedding, edge, v, &first, &count);
+          if (!boundary_run(embedding, edge, v, &first, &count)) return false;
+          return separates_all(embedding, edge, pairs);
         };
       }
       const std::vector<GridIndex> mid = search(grid, field, e, mine, tube, closed_no_vertex, allowed, options);
