@@ -22,32 +22,6 @@ namespace hexembed {
 
 namespace {
 
-/// The volume of cell c for the junction test: kNone for outside (no cell, excluded, undecided).
-VolumeId side_of(const Embedding& embedding, GridIndex c) {
-  if (c == kNoGrid) return kNone;
-  const VolumeId v = embedding.cell_owner(c);
-  return v >= 0 ? v : kNone;
-}
-
-/// True when, for every pair (a, b) (a < b, kNone = outside), two face-adjacent cells around grid
-/// edge `edge` (Grid::edge_cells is cyclic) lie in a and b: the edge is on every one of the
-/// interfaces the pairs name.
-bool separates_all(const Embedding& embedding, GridIndex edge, const std::vector<std::pair<VolumeId, VolumeId>>& pairs) {
-  const auto cells = embedding.grid().edge_cells(edge);
-  std::array<VolumeId, 4> side{};
-  for (int q = 0; q < 4; ++q) side[static_cast<std::size_t>(q)] = side_of(embedding, cells[static_cast<std::size_t>(q)]);
-  for (const auto& [a, b] : pairs) {
-    bool found = false;
-    for (int q = 0; q < 4 && !found; ++q) {
-      const VolumeId x = side[static_cast<std::size_t>(q)], y = side[static_cast<std::size_t>((q + 1) % 4)];
-      found = std::min(x, y) == a && std::max(x, y) == b;
-    }
-    if (!found) return false;
-  }
-  return true;
-}
-
-
 /// Direction d in 0..5: +x, -x, +y, -y, +z, -z.
 int dir_axis(int d) { return d / 2; }
 int dir_sign(int d) { return d % 2 == 0 ? 1 : -1; }
@@ -217,6 +191,32 @@ std::vector<GridIndex> vertex_nodes(const BRep& brep, const Embedding& embedding
   for (const auto& [n, v] : embedding.sorted_nodes())
     if (v >= 0 && v < brep.num_vertices()) out[static_cast<std::size_t>(v)] = n;
   return out;
+}
+
+namespace {
+
+/// The volume of cell c for the junction test: kNone for outside (no cell, excluded, undecided).
+VolumeId side_of(const Embedding& embedding, GridIndex c) {
+  if (c == kNoGrid) return kNone;
+  const VolumeId v = embedding.cell_owner(c);
+  return v >= 0 ? v : kNone;
+}
+
+}  // namespace
+
+bool separates_all(const Embedding& embedding, GridIndex edge, const std::vector<std::pair<VolumeId, VolumeId>>& pairs) {
+  const auto cells = embedding.grid().edge_cells(edge);
+  std::array<VolumeId, 4> side{};
+  for (int q = 0; q < 4; ++q) side[static_cast<std::size_t>(q)] = side_of(embedding, cells[static_cast<std::size_t>(q)]);
+  for (const auto& [a, b] : pairs) {
+    bool found = false;
+    for (int q = 0; q < 4 && !found; ++q) {
+      const VolumeId x = side[static_cast<std::size_t>(q)], y = side[static_cast<std::size_t>((q + 1) % 4)];
+      found = std::min(x, y) == a && std::max(x, y) == b;
+    }
+    if (!found) return false;
+  }
+  return true;
 }
 
 EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, CurveEmbedding& out,

@@ -16,6 +16,7 @@
 #include "hexembed/core/progress.hpp"
 #include "hexembed/embed/embedding.hpp"
 
+#include <utility>
 #include <vector>
 
 namespace hexembed {
@@ -49,6 +50,13 @@ struct CurveEmbedding {
 
 /// The node each vertex owns (kNoGrid when none), from `embedding.node_owners()`.
 std::vector<GridIndex> vertex_nodes(const BRep& brep, const Embedding& embedding);
+
+/// True when, for every pair (a, b) with a < b (kNone = outside: no cell, excluded or undecided),
+/// two face-adjacent cells around grid edge `edge` (Grid::edge_cells order is cyclic) lie in a and
+/// in b: the edge lies on each of the interfaces the pairs name. A curve of an assembly walks only
+/// such edges for the pairs of volumes its surfaces separate (section 6: the curve sits where all
+/// its volumes meet), else one surface's front runs past the curve onto its neighbour.
+bool separates_all(const Embedding& embedding, GridIndex edge, const std::vector<std::pair<VolumeId, VolumeId>>& pairs);
 
 /// Embeds every curve as a collision-free chain of grid edges and claims its edges in `embedding`.
 /// Needs the vertex stage first: each vertex node owned, and for each curve end the grid edge at

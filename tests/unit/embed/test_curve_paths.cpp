@@ -96,3 +96,30 @@ TEST(CurvePaths, BoxBetweenGridLinesStillGivesCollisionFreeChainsNearTheCurves) 
     }
   }
 }
+
+// separates_all: the junction test of an assembly's curve edges (section 6).
+TEST(CurvePaths, SeparatesAllNamesTheJunctionEdgesOfThreeVolumes) {
+  // A 2x2x1 grid; the z edge at the centre node (1, 1, 0) has the four cells around it.
+  const Grid grid(Vec3::Zero(), 1.0, {2, 2, 1});
+  Embedding emb(grid);
+  const GridIndex e = Grid::edge_id(grid.node_id(1, 1, 0), 2);
+  const auto cells = grid.edge_cells(e);
+  for (GridIndex c : cells) ASSERT_NE(c, kNoGrid);
+  // Cells in cyclic order: volume 0, volume 0, volume 1, outside: interfaces 0|1, 1|outside and
+  // 0|outside meet at the edge (a T-junction of three surfaces).
+  emb.set_cell_owner(cells[0], 0);
+  emb.set_cell_owner(cells[1], 0);
+  emb.set_cell_owner(cells[2], 1);
+  emb.set_cell_owner(cells[3], kExcluded);
+  using P = std::pair<VolumeId, VolumeId>;
+  EXPECT_TRUE(separates_all(emb, e, {P{0, 1}, P{kNone, 1}, P{kNone, 0}}));
+  EXPECT_TRUE(separates_all(emb, e, {P{0, 1}}));
+  EXPECT_TRUE(separates_all(emb, e, {}));
+  // Volume 2 is not at this edge.
+  EXPECT_FALSE(separates_all(emb, e, {P{0, 1}, P{1, 2}}));
+  EXPECT_FALSE(separates_all(emb, e, {P{kNone, 2}}));
+  // An edge beside the junction: on volume 0's boundary with the outside only.
+  emb.set_cell_owner(cells[2], 0);
+  EXPECT_TRUE(separates_all(emb, e, {P{kNone, 0}}));
+  EXPECT_FALSE(separates_all(emb, e, {P{0, 1}, P{kNone, 0}})) << "a chain here would let the fronts pass the curve";
+}
