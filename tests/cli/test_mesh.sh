@@ -31,6 +31,13 @@ else
   echo "skip: hexcheck.py or python3-gmsh absent"
 fi
 
+# Cells larger than the C-shape's 0.6 gap: the entity is named with a size that captures it (half the gap).
+"$HEXEMBED" mesh "$SRC/examples/cshape.step" --cells 10 --stage base -o "$WORK/cs.msh" --report "$WORK/cs.json" 2>"$WORK/errcs"
+grep -q "warning: .* features smaller than the cell (1).*narrow gap, 0.6: --cell-size 0.3" "$WORK/errcs" \
+  && pass || fail "no per-entity warning for the gap: $(cat "$WORK/errcs")"
+/usr/bin/python3 -c 'import json,sys; f=json.load(open(sys.argv[1]))["features_below_cell"]; sys.exit(0 if f and all(x["size"] < 1 and abs(x["suggested_cell_size"] - x["size"] / 2) < 1e-12 for x in f) else 1)' "$WORK/cs.json" \
+  && pass || fail "report lacks features_below_cell: $(cat "$WORK/cs.json" | head -c 400)"
+
 # A vertex of valence 7 cannot be embedded: exit 1, the diagnostic names the vertex, no mesh written.
 PYR7="$SHARED/models/paper/pyramid7.step"
 if [ -f "$PYR7" ]; then
