@@ -224,10 +224,14 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   std::optional<BRep> fine;  // the finer tessellation for projection, made once
   bool fine_tried = false;
   std::optional<Attempt> chosen;
+  if (cmd.placement >= static_cast<int>(placements.size()))
+    throw InvalidInput(fmt::format("--placement {}: only {} grid placements apply here", cmd.placement, placements.size()));
   for (std::size_t pi = 0; pi < placements.size(); ++pi) {
-    if (pi == 2 && chosen) {
-      const double h = chosen->grid->spacing();
-      for (Vec3& p : placements[pi].plane_points) p += chosen->grid->transform().vector_to_model(Vec3::Constant(0.25 * h));
+    if (cmd.placement >= 0 && static_cast<int>(pi) != cmd.placement) continue;
+    if (pi == 2) {
+      // A quarter cell off the first placement's planes (the spacing is that of the first grid).
+      const Grid first = make_grid(grid_points, grid_normals, placements[0]);
+      for (Vec3& p : placements[pi].plane_points) p += first.transform().vector_to_model(Vec3::Constant(0.25 * first.spacing()));
     }
     Attempt at = run_attempt(cmd, common, brep, query, io, make_grid(grid_points, grid_normals, placements[pi]),
                              placements[pi].plane_points.empty(), baseline, bar, report, fine, fine_tried);
@@ -240,7 +244,7 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
       break;
     static constexpr const char* kPlacement[] = {"through the vertices", "centred on the box",
                                                  "a quarter cell off the vertices", "through the box's centre"};
-    if (pi + 1 < placements.size())
+    if (pi + 1 < placements.size() && cmd.placement < 0)
       say(common, fmt::format("hexembed: note: the grid {} did not give a valid mesh; trying the grid {}", kPlacement[pi],
                               kPlacement[pi + 1]));
   }

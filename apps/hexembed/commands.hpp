@@ -29,6 +29,7 @@ struct MeshCommand {
   int max_iterations = 120;         ///< smoothing sweeps at most
   bool align = false;
   bool centre_grid = false;  ///< centre the grid on the box instead of snapping planes to vertices
+  int placement = -1;        ///< try only this grid placement (0-3; -1 = each in turn until one works)
   bool binary = false;
   double feature_angle = 30.0;
   double deflection = 0.0;

@@ -87,6 +87,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
   m->add_flag("--align", mesh.align, "Align the model's tightest bounding box with the grid first");
+  m->add_option("--placement", mesh.placement,
+                 "Try only this grid placement: 0 through the vertices, 1 centred, 2 a quarter cell off the vertices, "
+                 "3 through the box's centre (default: each in turn until one gives a valid mesh)")
+      ->check(CLI::Range(0, 3));
   m->add_flag("--centre-grid", mesh.centre_grid,
               "Centre the grid on the model's box (default: shift it by under half a cell so that grid planes pass "
               "through the most B-Rep vertices)");

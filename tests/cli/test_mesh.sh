@@ -38,6 +38,12 @@ grep -q "warning: .* features smaller than the cell (1).*narrow gap, 0.6: --cell
 /usr/bin/python3 -c 'import json,sys; f=json.load(open(sys.argv[1]))["features_below_cell"]; sys.exit(0 if f and all(x["size"] < 1 and abs(x["suggested_cell_size"] - x["size"] / 2) < 1e-12 for x in f) else 1)' "$WORK/cs.json" \
   && pass || fail "report lacks features_below_cell: $(cat "$WORK/cs.json" | head -c 400)"
 
+# One grid placement on request: the bundled two boxes at 20 cells through the vertices (y = 0.5 half way between
+# planes, where the interface's curves must follow the junction of the three regions) embed as they are.
+"$HEXEMBED" mesh "$SRC/examples/two_boxes.step" --cells 20 --stage base --placement 0 -o "$WORK/tb.msh" 2>"$WORK/errtb" \
+  && ! grep -q "trying the grid" "$WORK/errtb" && "$HEXEMBED" check "$WORK/tb.msh" | grep -q '^PASS' \
+  && pass || fail "two_boxes on placement 0: $(cat "$WORK/errtb")"
+
 # A vertex of valence 7 cannot be embedded: exit 1, the diagnostic names the vertex, no mesh written.
 PYR7="$SHARED/models/paper/pyramid7.step"
 if [ -f "$PYR7" ]; then

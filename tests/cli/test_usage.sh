@@ -15,5 +15,6 @@ expect_error "both sizes" "" mesh "$WORK/m.stl" -o "$WORK/out/x.msh" --cells 10 
 expect_error "bad method" "" mesh "$WORK/m.stl" -o "$WORK/out/x.msh" --method nonsense
 expect_error "negative size" "" mesh "$WORK/m.stl" -o "$WORK/out/x.msh" --cell-size -1
 expect_error "unknown output format" "x.docx" mesh "$WORK/m.stl" -o "$WORK/out/x.docx" --cells 10
+expect_error "placement out of range" "" mesh "$WORK/m.stl" -o "$WORK/out/x.msh" --cells 10 --placement 4
 expect_error "missing output folder" "nowhere" mesh "$WORK/m.stl" -o "$WORK/out/nowhere/x.msh" --cells 10
 finish
