@@ -115,11 +115,6 @@ FaceKey face_key(std::array<Index, 4> f) {
   return f;
 }
 
-std::uint64_t edge_key(Index a, Index b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
-
 /// True when two consecutive edges of `quad` lie on one curve; `edge_curve(a, b)` gives the curve
 /// of mesh edge (a, b) or kNone.
 template <class EdgeCurve>

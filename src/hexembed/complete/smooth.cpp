@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <unordered_map>
 
 namespace hexembed {
 
@@ -48,8 +49,14 @@ std::vector<int> colour_nodes(const HexMesh& mesh, const Csr& hexes_of, int* cou
 /// the node is, searched over the node's freedom (a pattern search with projection).
 class NodeOptimiser {
  public:
-  NodeOptimiser(const BRepQuery& q, const HexMesh& m, const Csr& hexes_of, const Csr& edge_nb, int rounds)
-      : q_(q), m_(m), hexes_of_(hexes_of), edge_nb_(edge_nb), rounds_(rounds) {}
+  /// `curve_nb`: per node, its neighbours along the mesh lines of its curve (empty off curves).
+  NodeOptimiser(const BRepQuery& q, const HexMesh& m, const Csr& hexes_of, const Csr& edge_nb,
+                const std::vector<std::vector<Index>>& curve_nb, int rounds)
+      : q_(q), m_(m), hexes_of_(hexes_of), edge_nb_(edge_nb), curve_nb_(curve_nb), rounds_(rounds) {
+    for (std::size_t n = 0; n < curve_nb.size(); ++n)
+      for (Index w : curve_nb[n])
+        start_gap_.emplace(edge_key(static_cast<Index>(n), w), (m.nodes[n] - m.nodes[static_cast<std::size_t>(w)]).norm());
+  }
 
   /// Untangling phase: the smallest unnormalised corner determinant comes first in comparisons
   /// (maximising it untangles; the normalised value saturates at -1 and cannot).
@@ -136,6 +143,22 @@ class NodeOptimiser {
       mean += m_.nodes[static_cast<std::size_t>(w)];
     }
     if (nb.empty() || !(len > 0)) return x;
+    // A curve node keeps its place in the curve's chain: it stays on its side of each chain
+    // neighbour and at least 30 % of their gap before smoothing away from it. Without this, the
+    // untangler can trade an inverted corner for a collapsed curve edge (a determinant of 0 beats
+    // a negative one), and the neighbours' mean projected onto the curve can land on the next node.
+    const Vec3 x0 = x;
+    auto keeps_order = [&](const Vec3& y) {
+      if (owner.dim != Dim::Curve) return true;
+      for (Index w : curve_nb_[static_cast<std::size_t>(n)]) {
+        const Vec3& xw = m_.nodes[static_cast<std::size_t>(w)];
+        const Vec3 d0 = x0 - xw;
+        const double d0n = d0.norm();
+        if (!(d0n > 0)) continue;
+        if ((y - xw).dot(d0) / d0n <= 0.3 * start_gap_.at(edge_key(n, w))) return false;
+      }
+      return true;
+    };
     len /= static_cast<double>(nb.size());
     mean /= static_cast<double>(nb.size());
     Score f = objective(n, x, len);
@@ -143,7 +166,7 @@ class NodeOptimiser {
     {
       const Vec3 y = project(mean);
       const Score fy = objective(n, y, len);
-      if (fy.better_than(f)) x = y, f = fy;
+      if (keeps_order(y) && fy.better_than(f)) x = y, f = fy;
     }
     double step = len / 3.0;
     for (int r = 0; r < rounds_; ++r) {
@@ -152,6 +175,7 @@ class NodeOptimiser {
       for (int d = 0; d < ndirs; ++d)
         for (double sign : {1.0, -1.0}) {
           const Vec3 y = slide(x + sign * step * dirs[static_cast<std::size_t>(d)]);
+          if (!keeps_order(y)) continue;
           const Score fy = objective(n, y, len);
           if (fy.better_than(fbest)) best = y, fbest = fy;
         }
@@ -165,8 +189,7 @@ class NodeOptimiser {
     if (owner.dim == Dim::Surface || owner.dim == Dim::Curve) {
       // Back onto the entity; kept only if that is still better than where the node was.
       const Vec3 y = project(x);
-      const Vec3 x0 = m_.nodes[static_cast<std::size_t>(n)];
-      return objective(n, y, len).better_than(objective(n, x0, len)) ? y : x0;
+      return keeps_order(y) && objective(n, y, len).better_than(objective(n, x0, len)) ? y : x0;
     }
     return x;
   }
@@ -176,6 +199,8 @@ class NodeOptimiser {
   const HexMesh& m_;
   const Csr& hexes_of_;
   const Csr& edge_nb_;
+  const std::vector<std::vector<Index>>& curve_nb_;
+  std::unordered_map<std::uint64_t, double> start_gap_;  ///< curve line -> its length before smoothing
   int rounds_;
   bool untangle_ = false;
 };
@@ -196,7 +221,13 @@ SmoothReport smooth_mesh(const BRepQuery& query, HexMesh& mesh, const SmoothOpti
   const Csr hexes_of = node_hexes(mesh);
   const Csr edge_nb = node_edge_neighbours(mesh);
   const std::vector<int> colour = colour_nodes(mesh, hexes_of, &report.colours);
-  NodeOptimiser opt(query, mesh, hexes_of, edge_nb, options.node_rounds);
+  std::vector<std::vector<Index>> curve_nb(nn);  // neighbours along each curve's mesh lines
+  for (std::size_t l = 0; l < mesh.lines.size(); ++l) {
+    const Index a = mesh.lines[l][0], b = mesh.lines[l][1];
+    curve_nb[static_cast<std::size_t>(a)].push_back(b);
+    curve_nb[static_cast<std::size_t>(b)].push_back(a);
+  }
+  NodeOptimiser opt(query, mesh, hexes_of, edge_nb, curve_nb, options.node_rounds);
   std::vector<double> sj(nh);
   std::vector<Vec3> saved_nodes;  // the nodes of the best state seen so far
   auto measure = [&] {
