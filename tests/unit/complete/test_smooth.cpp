@@ -78,3 +78,34 @@ TEST(Smooth, GoodMeshIsLeftAlone) {
 
 }  // namespace
 }  // namespace hexembed
+
+namespace hexembed {
+namespace {
+
+TEST(Smooth, CurveNodesKeepTheirOrderAndPartOfTheirGap) {
+  // A scrambled box: the untangler is free to move curve nodes along the box edges; none may pass
+  // or fall onto its neighbour on the curve (each line keeps >= 30 % of its length before).
+  const Vec3 lo(0, 0, 0), hi(1, 1, 1);
+  const BRep b = box_brep(lo, hi);
+  const BRepQuery q(b);
+  HexMesh m = scrambled_box(lo, hi, 0.3, 11);
+  ASSERT_FALSE(m.lines.empty());
+  std::vector<double> before;
+  std::vector<Vec3> dir;
+  for (const auto& l : m.lines) {
+    const Vec3 d = m.nodes[static_cast<std::size_t>(l[1])] - m.nodes[static_cast<std::size_t>(l[0])];
+    before.push_back(d.norm());
+    dir.push_back(d.normalized());
+  }
+  SmoothOptions o;
+  o.min_quality = 0.9;  // out of reach: the smoother runs its sweeps and restarts
+  smooth_mesh(q, m, o);
+  for (std::size_t i = 0; i < m.lines.size(); ++i) {
+    const Vec3 d = m.nodes[static_cast<std::size_t>(m.lines[i][1])] - m.nodes[static_cast<std::size_t>(m.lines[i][0])];
+    EXPECT_GE(d.norm(), 0.3 * before[i] - 1e-12) << "line " << i;
+    EXPECT_GT(d.dot(dir[i]), 0.0) << "line " << i << " turned round";
+  }
+}
+
+}  // namespace
+}  // namespace hexembed
