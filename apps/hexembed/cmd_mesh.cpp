@@ -225,7 +225,7 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   bool fine_tried = false;
   std::optional<Attempt> chosen;
   if (cmd.placement >= static_cast<int>(placements.size()))
-    throw InvalidInput(fmt::format("--placement {}: only {} grid placements apply here", cmd.placement, placements.size()));
+    throw InvalidInput(fmt::format("--placement {}: only placements 0 to {} apply here", cmd.placement, placements.size() - 1));
   for (std::size_t pi = 0; pi < placements.size(); ++pi) {
     if (cmd.placement >= 0 && static_cast<int>(pi) != cmd.placement) continue;
     if (pi == 2) {
