@@ -190,6 +190,10 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
   std::vector<Layer> layers;
   for (Index s = 0; s < topo.num_surfaces(); ++s) {
     if (!folds[static_cast<std::size_t>(s)]) continue;
+    // An interface keeps its quads where they are: moving them onto one side's copies would tear
+    // them from the other side's hexes (the surface sheets already put a layer on each side).
+    const auto& sv = topo.surface_volumes[static_cast<std::size_t>(s)];
+    if (sv[0] != kNone && sv[1] != kNone) continue;
     std::map<Index, std::pair<std::vector<Index>, std::vector<Index>>> by_volume;  // volume -> hexes, tops
     for (Index q : quads_of[static_cast<std::size_t>(s)]) {
       if (corner_quad(q)) continue;

@@ -46,7 +46,9 @@ bool quad_folds_on_curve(const HexMesh& mesh, Index q);
 /// sheet runs around them, so a vertex keeps one hex per surface rather than two. Call after `pillow_surfaces` (the layers under different surfaces are then
 /// disjoint). The nodes of the sheet are copied (a quarter of the way into the layer): rim nodes of the
 /// surface become surface nodes, the others interior nodes. Deterministic (surfaces in id order). `report.new_nodes/new_hexes` count
-/// what this call added; the returned `surfaces` how many surfaces got a sheet.
+/// what this call added; the returned `surfaces` how many surfaces got a sheet. Interfaces (a
+/// volume on both sides) get no curve sheet: the layer moves the surface's quads onto its copies,
+/// which would tear an interface from the other side's hexes; their folds are left to smoothing.
 PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options = {}, Index* surfaces = nullptr);
 
 }  // namespace hexembed

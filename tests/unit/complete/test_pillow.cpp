@@ -98,5 +98,53 @@ TEST(PillowCurves, BoxHasNothingToDo) {
   EXPECT_EQ(m.num_hexes(), hexes);
 }
 
+
+TEST(PillowCurves, InterfacesKeepTheirQuadsOnBothSides) {
+  // Two unit cubes side by side, 2x2x2 hexes each. The interface x = 1 has four rim curves; giving
+  // two of them one curve id makes the interface's corner quad fold on that curve, the case where a
+  // curve sheet used to move the interface quads onto one side's copies and tear them from the
+  // other side's hexes.
+  HexMesh m = structured_lattice_mesh({std::vector<double>{0, 1, 2}, {0, 1}, {0, 1}}, {0, 1}, {2, 2, 2});
+  Index iface = kNone;
+  for (Index s = 0; s < m.topology.num_surfaces(); ++s)
+    if (m.topology.surface_volumes[static_cast<std::size_t>(s)][1] != kNone) iface = s;
+  ASSERT_NE(iface, kNone);
+  const auto& rim = m.topology.surface_curves[static_cast<std::size_t>(iface)];
+  ASSERT_GE(rim.size(), 2u);
+  // Merge two rim curves that meet at a corner of the interface (the first pair that folds a quad).
+  auto folding_quads = [&](const HexMesh& mm) {
+    Index n = 0;
+    for (Index q = 0; q < static_cast<Index>(mm.quads.size()); ++q)
+      if (mm.quad_surface[static_cast<std::size_t>(q)] == iface) n += quad_folds_on_curve(mm, q) ? 1 : 0;
+    return n;
+  };
+  bool merged = false;
+  for (std::size_t i = 0; i < rim.size() && !merged; ++i)
+    for (std::size_t j = i + 1; j < rim.size() && !merged; ++j) {
+      HexMesh t = m;
+      for (std::size_t l = 0; l < t.lines.size(); ++l)
+        if (t.line_curve[l] == rim[j]) t.line_curve[l] = rim[i];
+      if (folding_quads(t) > 0) m = std::move(t), merged = true;
+    }
+  ASSERT_TRUE(merged) << "two rim curves merged should fold a corner quad of the interface";
+  pillow_surfaces(m);
+  pillow_curves(m);
+  // Every interface quad is still a face of two hexes (one per side), every other quad of one.
+  std::map<std::array<Index, 4>, int> uses;
+  for (const auto& h : m.hexes)
+    for (const auto& f : kHexFaces) {
+      std::array<Index, 4> k{h[static_cast<std::size_t>(f[0])], h[static_cast<std::size_t>(f[1])],
+                             h[static_cast<std::size_t>(f[2])], h[static_cast<std::size_t>(f[3])]};
+      std::sort(k.begin(), k.end());
+      ++uses[k];
+    }
+  for (std::size_t q = 0; q < m.quads.size(); ++q) {
+    auto k = m.quads[q];
+    std::sort(k.begin(), k.end());
+    const int want = m.quad_surface[q] == iface ? 2 : 1;
+    EXPECT_EQ(uses[k], want) << "quad " << q << " of surface " << m.quad_surface[q];
+  }
+}
+
 }  // namespace
 }  // namespace hexembed
