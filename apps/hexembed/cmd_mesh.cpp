@@ -139,7 +139,9 @@ Attempt run_attempt(const MeshCommand& cmd, const CommonOptions& common, const B
     const BRep& target = fine ? *fine : brep;
     const BRepQuery target_query(target);
     CompleteOptions co;
-    co.pillow = cmd.pillow == "none" ? PillowMode::None : cmd.pillow == "surfaces" ? PillowMode::Surfaces : PillowMode::Curves;
+    co.pillow = cmd.pillow == "none"       ? PillowMode::None
+                : cmd.pillow == "surfaces" ? PillowMode::Surfaces
+                                           : PillowMode::Curves;
     co.smooth.min_quality = cmd.min_quality;
     co.smooth.max_iterations = cmd.max_iterations;
     co.progress = bar.hook();
@@ -177,8 +179,10 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   io.progress = bar.hook();
   const BRep brep = import_model(cmd.input, io);
   const BRepQuery query(brep);
-  report.data()["brep"] = {{"vertices", brep.num_vertices()}, {"curves", brep.num_curves()},
-                           {"surfaces", brep.num_surfaces()}, {"volumes", brep.num_volumes()}};
+  report.data()["brep"] = {{"vertices", brep.num_vertices()},
+                           {"curves", brep.num_curves()},
+                           {"surfaces", brep.num_surfaces()},
+                           {"volumes", brep.num_volumes()}};
 
   // Step 2: the grid (resolution from the user, or chosen from the B-Rep's features).
   report.begin("grid");
@@ -220,18 +224,21 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     placements.push_back(through_centre);
   }
   const bool baseline = cmd.method != "embed";
-  const std::vector<Vec3> grid_points = used_points(brep), grid_normals = area_normals(brep);  // once for all placements
-  std::optional<BRep> fine;  // the finer tessellation for projection, made once
+  const std::vector<Vec3> grid_points = used_points(brep),
+                          grid_normals = area_normals(brep);  // once for all placements
+  std::optional<BRep> fine;                                   // the finer tessellation for projection, made once
   bool fine_tried = false;
   std::optional<Attempt> chosen;
   if (cmd.placement >= static_cast<int>(placements.size()))
-    throw InvalidInput(fmt::format("--placement {}: only placements 0 to {} apply here", cmd.placement, placements.size() - 1));
+    throw InvalidInput(
+        fmt::format("--placement {}: only placements 0 to {} apply here", cmd.placement, placements.size() - 1));
   for (std::size_t pi = 0; pi < placements.size(); ++pi) {
     if (cmd.placement >= 0 && static_cast<int>(pi) != cmd.placement) continue;
     if (pi == 2) {
       // A quarter cell off the first placement's planes (the spacing is that of the first grid).
       const Grid first = make_grid(grid_points, grid_normals, placements[0]);
-      for (Vec3& p : placements[pi].plane_points) p += first.transform().vector_to_model(Vec3::Constant(0.25 * first.spacing()));
+      for (Vec3& p : placements[pi].plane_points)
+        p += first.transform().vector_to_model(Vec3::Constant(0.25 * first.spacing()));
     }
     Attempt at = run_attempt(cmd, common, brep, query, io, make_grid(grid_points, grid_normals, placements[pi]),
                              placements[pi].plane_points.empty(), baseline, bar, report, fine, fine_tried);
@@ -245,8 +252,8 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     static constexpr const char* kPlacement[] = {"through the vertices", "centred on the box",
                                                  "a quarter cell off the vertices", "through the box's centre"};
     if (pi + 1 < placements.size() && cmd.placement < 0)
-      say(common, fmt::format("hexembed: note: the grid {} did not give a valid mesh; trying the grid {}", kPlacement[pi],
-                              kPlacement[pi + 1]));
+      say(common, fmt::format("hexembed: note: the grid {} did not give a valid mesh; trying the grid {}",
+                              kPlacement[pi], kPlacement[pi + 1]));
   }
   bar.finish();
   const Grid& grid = *chosen->grid;
@@ -256,7 +263,8 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   std::vector<EntityDiagnostic> diagnostics = er.failures;
   for (EntityDiagnostic& d : diagnostics) {
     const double f = feature_of(brep, stats, d.entity);
-    if (d.suggested_cell_size > 0 && std::isfinite(f) && 0.5 * f < d.suggested_cell_size) d.suggested_cell_size = 0.5 * f;
+    if (d.suggested_cell_size > 0 && std::isfinite(f) && 0.5 * f < d.suggested_cell_size)
+      d.suggested_cell_size = 0.5 * f;
   }
   const HexMesh& mesh = chosen->mesh;
   const VerifyReport& vr = chosen->vr;
@@ -287,8 +295,10 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   if (!failed || cmd.write_failed)
     for (const auto& out : cmd.outputs) write_mesh(mesh, out, wo);
 
-  report.data()["counts"] = {{"hexes", mesh.num_hexes()}, {"nodes", mesh.num_nodes()},
-                             {"quads", mesh.quads.size()}, {"lines", mesh.lines.size()}};
+  report.data()["counts"] = {{"hexes", mesh.num_hexes()},
+                             {"nodes", mesh.num_nodes()},
+                             {"quads", mesh.quads.size()},
+                             {"lines", mesh.lines.size()}};
   report.data()["verify"] = {{"ok", vr.ok()}, {"failures", vr.failures}, {"figures", vr.figures}};
   std::vector<nlohmann::json> diags;
   for (const auto& d : diagnostics)
@@ -313,28 +323,26 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
                     {"suggested_cell_size", 0.5 * f.size}});
     report.data()["features_below_cell"] = js;
   }
-  report.data()["quality"] = {{"min_scaled_jacobian", quality.min_scaled_jacobian},
-                              {"mean_scaled_jacobian", quality.mean_scaled_jacobian},
-                              {"max_condition", quality.max_condition},
-                              {"max_edge_ratio", quality.max_edge_ratio},
-                              {"inverted", quality.inverted},
-                              {"sj_histogram", {{"edges", quality.sj_histogram.edges}, {"counts", quality.sj_histogram.counts}}}};
+  report.data()["quality"] = {
+      {"min_scaled_jacobian", quality.min_scaled_jacobian},
+      {"mean_scaled_jacobian", quality.mean_scaled_jacobian},
+      {"max_condition", quality.max_condition},
+      {"max_edge_ratio", quality.max_edge_ratio},
+      {"inverted", quality.inverted},
+      {"sj_histogram", {{"edges", quality.sj_histogram.edges}, {"counts", quality.sj_histogram.counts}}}};
   if (cr) {
-    report.data()["completion"] = {{"pillow_hexes", cr->pillow.new_hexes},
-                                   {"max_vertex_move", cr->project.max_vertex_move},
-                                   {"max_curve_move", cr->project.max_curve_move},
-                                   {"max_surface_move", cr->project.max_surface_move},
-                                   {"smoothing_sweeps", cr->smooth.iterations},
-                                   {"initial_min_scaled_jacobian", cr->smooth.initial_min},
-                                   {"reached_min_quality", cr->smooth.reached},
-                                   {"notes", cr->project.notes}};
+    report.data()["completion"] = {
+        {"pillow_hexes", cr->pillow.new_hexes},         {"max_vertex_move", cr->project.max_vertex_move},
+        {"max_curve_move", cr->project.max_curve_move}, {"max_surface_move", cr->project.max_surface_move},
+        {"smoothing_sweeps", cr->smooth.iterations},    {"initial_min_scaled_jacobian", cr->smooth.initial_min},
+        {"reached_min_quality", cr->smooth.reached},    {"notes", cr->project.notes}};
   }
   if (!cmd.report.empty()) report.write(cmd.report);
 
   // Per-entity diagnostics: always on stderr (even with --quiet) when meshing failed.
   for (const auto& d : diagnostics) {
-    std::fputs(fmt::format("hexembed: {} {}: {} at ({:.4g}, {:.4g}, {:.4g}): {}{}\n", dim_name(d.entity.dim), d.entity.id,
-                           d.kind, d.where.x(), d.where.y(), d.where.z(), d.reason,
+    std::fputs(fmt::format("hexembed: {} {}: {} at ({:.4g}, {:.4g}, {:.4g}): {}{}\n", dim_name(d.entity.dim),
+                           d.entity.id, d.kind, d.where.x(), d.where.y(), d.where.z(), d.reason,
                            d.suggested_cell_size > 0 ? fmt::format(" (try --cell-size {:.3g})", d.suggested_cell_size)
                                                      : std::string())
                    .c_str(),
@@ -362,24 +370,26 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   if (cr) {
     say(common, fmt::format("hexembed: completed: {} sheet hexes; smoothing {} sweeps, worst scaled Jacobian {:.3f} -> "
                             "{:.3f} ({} the target {})",
-                            cr->pillow.new_hexes, cr->smooth.iterations, cr->smooth.initial_min, quality.min_scaled_jacobian,
-                            cr->smooth.reached ? "reached" : "below", cmd.min_quality));
+                            cr->pillow.new_hexes, cr->smooth.iterations, cr->smooth.initial_min,
+                            quality.min_scaled_jacobian, cr->smooth.reached ? "reached" : "below", cmd.min_quality));
     for (const auto& n : cr->project.notes) say(common, "hexembed: note: " + n);
   }
   if (!small.empty()) {
     std::string list;
     constexpr std::size_t kShown = 6;
     for (std::size_t i = 0; i < std::min(small.size(), kShown); ++i)
-      list += fmt::format("{}{} {} ({}, {:.3g}: --cell-size {:.3g})", i ? "; " : "", dim_name(small[i].a.dim), small[i].a.id,
-                          small[i].kind, small[i].size, 0.5 * small[i].size);
-    say(common, fmt::format("hexembed: warning: {} entities have features smaller than the cell ({:.4g}); their shape is "
-                            "not resolved: {}{}",
-                            small.size(), grid.spacing(), list,
-                            small.size() > kShown ? fmt::format("; {} more in the report", small.size() - kShown) : ""));
+      list += fmt::format("{}{} {} ({}, {:.3g}: --cell-size {:.3g})", i ? "; " : "", dim_name(small[i].a.dim),
+                          small[i].a.id, small[i].kind, small[i].size, 0.5 * small[i].size);
+    say(common,
+        fmt::format("hexembed: warning: {} entities have features smaller than the cell ({:.4g}); their shape is "
+                    "not resolved: {}{}",
+                    small.size(), grid.spacing(), list,
+                    small.size() > kShown ? fmt::format("; {} more in the report", small.size() - kShown) : ""));
   }
-  say(common, fmt::format("hexembed: scaled Jacobian min {:.3f} mean {:.3f}; condition max {:.3g}; edge ratio max {:.3g}",
-                          quality.min_scaled_jacobian, quality.mean_scaled_jacobian, quality.max_condition,
-                          quality.max_edge_ratio));
+  say(common,
+      fmt::format("hexembed: scaled Jacobian min {:.3f} mean {:.3f}; condition max {:.3g}; edge ratio max {:.3g}",
+                  quality.min_scaled_jacobian, quality.mean_scaled_jacobian, quality.max_condition,
+                  quality.max_edge_ratio));
   if (!common.quiet) std::fputs(format_histogram(quality.sj_histogram).c_str(), stderr);
   if (vr.ok()) {
     say(common, "hexembed: topologically equivalent to the B-Rep (verified)");

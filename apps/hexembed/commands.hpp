@@ -22,11 +22,11 @@ struct MeshCommand {
   std::vector<std::string> outputs;
   double cell_size = 0.0;
   std::int64_t cells = 0;
-  std::string method = "embed";  ///< embed | inout-inside | inout-intersect
-  std::string stage = "final";  ///< base | final
+  std::string method = "embed";   ///< embed | inout-inside | inout-intersect
+  std::string stage = "final";    ///< base | final
   std::string pillow = "curves";  ///< curves | surfaces | none
-  double min_quality = 0.3;         ///< smoothing stops when every hex reaches this scaled Jacobian
-  int max_iterations = 120;         ///< smoothing sweeps at most
+  double min_quality = 0.3;       ///< smoothing stops when every hex reaches this scaled Jacobian
+  int max_iterations = 120;       ///< smoothing sweeps at most
   bool align = false;
   bool centre_grid = false;  ///< centre the grid on the box instead of snapping planes to vertices
   int placement = -1;        ///< try only this grid placement (0-3; -1 = each in turn until one works)

@@ -6,9 +6,9 @@
 
 #include "hexembed/core/errors.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <tbb/global_control.h>
+#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -59,9 +59,9 @@ int main(int argc, char** argv) {
   MeshCommand mesh;
   auto* m = app.add_subcommand("mesh", "Mesh a model (STEP, IGES, BREP, STL, OBJ, OFF, PLY) into hexahedra");
   m->add_option("input", mesh.input, "The model file")->required();
-  m->add_option("-o,--output", mesh.outputs, "Output mesh, format by extension (.msh, .vtu, .exo, .inp); may repeat")->required();
-  auto* cs = m->add_option("--cell-size", mesh.cell_size, "Cell edge length in model units")
-                 ->check(kPositive);
+  m->add_option("-o,--output", mesh.outputs, "Output mesh, format by extension (.msh, .vtu, .exo, .inp); may repeat")
+      ->required();
+  auto* cs = m->add_option("--cell-size", mesh.cell_size, "Cell edge length in model units")->check(kPositive);
   auto* cn = m->add_option("--cells", mesh.cells, "Cells along the longest side of the model's box")
                  ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000}));
   cs->excludes(cn);
@@ -80,7 +80,8 @@ int main(int argc, char** argv) {
                 "curves of every surface whose quads fold on a curve; none")
       ->check(CLI::IsMember({"curves", "surfaces", "none"}))
       ->capture_default_str();
-  m->add_option("--min-quality", mesh.min_quality, "final stage: smoothing stops when every hex reaches this scaled Jacobian")
+  m->add_option("--min-quality", mesh.min_quality,
+                "final stage: smoothing stops when every hex reaches this scaled Jacobian")
       ->check(CLI::Range(-1.0, 1.0))
       ->capture_default_str();
   m->add_option("--max-iterations", mesh.max_iterations, "final stage: most smoothing sweeps")
@@ -88,8 +89,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   m->add_flag("--align", mesh.align, "Align the model's tightest bounding box with the grid first");
   m->add_option("--placement", mesh.placement,
-                 "Try only this grid placement: 0 through the vertices, 1 centred, 2 a quarter cell off the vertices, "
-                 "3 through the box's centre (default: each in turn until one gives a valid mesh)")
+                "Try only this grid placement: 0 through the vertices, 1 centred, 2 a quarter cell off the vertices, "
+                "3 through the box's centre (default: each in turn until one gives a valid mesh)")
       ->check(CLI::Range(0, 3));
   m->add_flag("--centre-grid", mesh.centre_grid,
               "Centre the grid on the model's box (default: shift it by under half a cell so that grid planes pass "
@@ -136,7 +137,8 @@ int main(int argc, char** argv) {
     return error_line(fmt::format("{} (see hexembed --help)", e.what()), 2);
   }
 
-  const int threads = common.threads > 0 ? common.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads =
+      common.threads > 0 ? common.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   try {
     if (m->parsed()) return run_mesh(mesh, common);

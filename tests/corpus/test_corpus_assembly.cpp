@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <tuple>
@@ -37,7 +37,8 @@ TEST_P(AssemblyModel, PassesHexcheckAtTheDefaultResolution) {
   const fs::path model = hexembed::test::shared_model(name);
   if (model.empty()) GTEST_SKIP() << "../shared/models/" << name << " absent";
   if (!hexembed::test::have_python_oracles()) GTEST_SKIP() << "/usr/bin/python3 lacks gmsh/numpy/scipy for hexcheck.py";
-  const fs::path dir = hexembed::test::temp_dir(std::string("assembly_") + fs::path(name).stem().string() + "_" + stage);
+  const fs::path dir =
+      hexembed::test::temp_dir(std::string("assembly_") + fs::path(name).stem().string() + "_" + stage);
   const fs::path msh = dir / "m.msh";
   const std::string exe = std::string(HEXEMBED_BINARY_DIR) + "/hexembed";
   std::string out;
@@ -53,16 +54,17 @@ TEST_P(AssemblyModel, PassesHexcheckAtTheDefaultResolution) {
   EXPECT_EQ(hc, 0) << out;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Assemblies, AssemblyModel,
-    ::testing::Combine(::testing::Values("paper/two_boxes.step", "paper/sandwich3.step", "paper/eight_cubes.step",
-                                         "paper/rod_in_block.step", "visible/c2d_test_two_joined_cubes.brep"),
-                       ::testing::Values("base", "final")),
-    [](const ::testing::TestParamInfo<AssemblyModel::ParamType>& info) {
-      std::string n = fs::path(std::get<0>(info.param)).stem().string() + "_" + std::get<1>(info.param);
-      for (char& ch : n)
-        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-      return n;
-    });
+INSTANTIATE_TEST_SUITE_P(Assemblies, AssemblyModel,
+                         ::testing::Combine(::testing::Values("paper/two_boxes.step", "paper/sandwich3.step",
+                                                              "paper/eight_cubes.step", "paper/rod_in_block.step",
+                                                              "visible/c2d_test_two_joined_cubes.brep"),
+                                            ::testing::Values("base", "final")),
+                         [](const ::testing::TestParamInfo<AssemblyModel::ParamType>& info) {
+                           std::string n =
+                               fs::path(std::get<0>(info.param)).stem().string() + "_" + std::get<1>(info.param);
+                           for (char& ch : n)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n;
+                         });
 
 }  // namespace

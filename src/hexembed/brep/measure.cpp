@@ -196,7 +196,8 @@ BRepStats measure_brep(const BRep& brep, const BRepQuery& query) {
     Index rim_point = kNone;
     for (const auto& [e, n] : uses) {
       if (n != 1) continue;
-      perimeter += (brep.points[static_cast<std::size_t>(e.first)] - brep.points[static_cast<std::size_t>(e.second)]).norm();
+      perimeter +=
+          (brep.points[static_cast<std::size_t>(e.first)] - brep.points[static_cast<std::size_t>(e.second)]).norm();
       rim_point = e.first;
     }
     if (!(perimeter > 0)) continue;

@@ -61,7 +61,8 @@ PillowReport pillow_surfaces(HexMesh& mesh, const PillowOptions& options) {
   for (std::size_t q = 0; q < mesh.quads.size(); ++q) {
     const auto sv = topo.surface_volumes[static_cast<std::size_t>(mesh.quad_surface[q])];
     if (sv[0] != kNone) sides[static_cast<std::size_t>(sv[0])].push_back({static_cast<Index>(q), true});
-    if (sv[1] != kNone && sv[1] != sv[0]) sides[static_cast<std::size_t>(sv[1])].push_back({static_cast<Index>(q), false});
+    if (sv[1] != kNone && sv[1] != sv[0])
+      sides[static_cast<std::size_t>(sv[1])].push_back({static_cast<Index>(q), false});
   }
 
   const Csr hexes_of = node_hexes(mesh);  // of the old hexes (new ones are appended after them)

@@ -25,12 +25,12 @@ struct PillowReport {
 
 /// Inserts one sheet of hexes inside every volume along all of its boundary and interface quads.
 /// For each volume v and each node n on a quad bounding v, a copy n_v is made a quarter of the way
-/// from n to the mean centre of v's hexes at n, owned by v; v's hexes use n_v in place of n; each quad q bounding v gets a new hex of v between
-/// q (its outer face, whose nodes keep their surface, curve and vertex ownership) and the copies of
-/// its nodes. The quads and lines keep their nodes, so the ownership of the boundary is unchanged;
-/// projection and smoothing (project.hpp, smooth.hpp) then shape the sheet. At an interface each side gets its own sheet. Node and hex order are deterministic
-/// (copies in volume, then node order; new hexes after the old ones, in quad order).
-/// Throws std::logic_error (via validate_arrays) for an inconsistent mesh.
+/// from n to the mean centre of v's hexes at n, owned by v; v's hexes use n_v in place of n; each quad q bounding v
+/// gets a new hex of v between q (its outer face, whose nodes keep their surface, curve and vertex ownership) and the
+/// copies of its nodes. The quads and lines keep their nodes, so the ownership of the boundary is unchanged; projection
+/// and smoothing (project.hpp, smooth.hpp) then shape the sheet. At an interface each side gets its own sheet. Node and
+/// hex order are deterministic (copies in volume, then node order; new hexes after the old ones, in quad order). Throws
+/// std::logic_error (via validate_arrays) for an inconsistent mesh.
 PillowReport pillow_surfaces(HexMesh& mesh, const PillowOptions& options = {});
 
 /// True when quad q of `mesh` has two edges on one curve (consecutive edges of a staircase along
@@ -43,11 +43,11 @@ bool quad_folds_on_curve(const HexMesh& mesh, Index q);
 /// quads, from one side), ending on the surface along its bounding curves. On the surface this is a
 /// ring of new quads along its rim, each with one edge on a curve, so that no quad keeps two edges
 /// on a curve. Convex corner quads (two edges on two curves at a vertex) stay out of the layer: the
-/// sheet runs around them, so a vertex keeps one hex per surface rather than two. Call after `pillow_surfaces` (the layers under different surfaces are then
-/// disjoint). The nodes of the sheet are copied (a quarter of the way into the layer): rim nodes of the
-/// surface become surface nodes, the others interior nodes. Deterministic (surfaces in id order). `report.new_nodes/new_hexes` count
-/// what this call added; the returned `surfaces` how many surfaces got a sheet. Interfaces (a
-/// volume on both sides) get no curve sheet: the layer moves the surface's quads onto its copies,
+/// sheet runs around them, so a vertex keeps one hex per surface rather than two. Call after `pillow_surfaces` (the
+/// layers under different surfaces are then disjoint). The nodes of the sheet are copied (a quarter of the way into the
+/// layer): rim nodes of the surface become surface nodes, the others interior nodes. Deterministic (surfaces in id
+/// order). `report.new_nodes/new_hexes` count what this call added; the returned `surfaces` how many surfaces got a
+/// sheet. Interfaces (a volume on both sides) get no curve sheet: the layer moves the surface's quads onto its copies,
 /// which would tear an interface from the other side's hexes; their folds are left to smoothing.
 PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options = {}, Index* surfaces = nullptr);
 

@@ -37,7 +37,8 @@ std::vector<int> colour_nodes(const HexMesh& mesh, const Csr& hexes_of, int* cou
         }
       }
     int c = 0;
-    while (static_cast<std::size_t>(c) < seen_at.size() && seen_at[static_cast<std::size_t>(c)] == static_cast<int>(v)) ++c;
+    while (static_cast<std::size_t>(c) < seen_at.size() && seen_at[static_cast<std::size_t>(c)] == static_cast<int>(v))
+      ++c;
     colour[v] = c;
     ncol = std::max(ncol, c + 1);
   }
@@ -55,7 +56,8 @@ class NodeOptimiser {
       : q_(q), m_(m), hexes_of_(hexes_of), edge_nb_(edge_nb), curve_nb_(curve_nb), rounds_(rounds) {
     for (std::size_t n = 0; n < curve_nb.size(); ++n)
       for (Index w : curve_nb[n])
-        start_gap_.emplace(edge_key(static_cast<Index>(n), w), (m.nodes[n] - m.nodes[static_cast<std::size_t>(w)]).norm());
+        start_gap_.emplace(edge_key(static_cast<Index>(n), w),
+                           (m.nodes[n] - m.nodes[static_cast<std::size_t>(w)]).norm());
   }
 
   /// Untangling phase: the smallest unnormalised corner determinant comes first in comparisons
@@ -98,8 +100,9 @@ class NodeOptimiser {
         ++count;
         if (untangle_) {
           const Vec3& o = p[static_cast<std::size_t>(cc[0])];
-          const double det = (p[static_cast<std::size_t>(cc[1])] - o)
-                                 .dot((p[static_cast<std::size_t>(cc[2])] - o).cross(p[static_cast<std::size_t>(cc[3])] - o));
+          const double det =
+              (p[static_cast<std::size_t>(cc[1])] - o)
+                  .dot((p[static_cast<std::size_t>(cc[2])] - o).cross(p[static_cast<std::size_t>(cc[3])] - o));
           sc.tangle = std::min(sc.tangle, det * inv);
         }
       }
@@ -231,7 +234,8 @@ SmoothReport smooth_mesh(const BRepQuery& query, HexMesh& mesh, const SmoothOpti
   std::vector<double> sj(nh);
   std::vector<Vec3> saved_nodes;  // the nodes of the best state seen so far
   auto measure = [&] {
-    tbb::parallel_for(std::size_t{0}, nh, [&](std::size_t h) { sj[h] = hex_scaled_jacobian(hex_points(mesh, static_cast<Index>(h))); });
+    tbb::parallel_for(std::size_t{0}, nh,
+                      [&](std::size_t h) { sj[h] = hex_scaled_jacobian(hex_points(mesh, static_cast<Index>(h))); });
   };
   measure();
   report.initial_min = *std::min_element(sj.begin(), sj.end());

@@ -11,8 +11,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <map>
+#include <numeric>
 #include <queue>
 #include <set>
 #include <unordered_map>
@@ -90,10 +90,10 @@ class CurveField {
 struct Endpoints {
   GridIndex start_node = kNoGrid;  ///< vertex node (or chosen start node of a vertex-less closed curve)
   GridIndex end_node = kNoGrid;
-  GridIndex source = kNoGrid;      ///< far node of the start edge
-  GridIndex target = kNoGrid;      ///< far node of the end edge (== end_node for a vertex-less closed curve)
-  int start_dir = -1;              ///< direction start_node -> source
-  int end_dir = -1;                ///< direction target -> end_node (-1: any, vertex-less closed curve)
+  GridIndex source = kNoGrid;  ///< far node of the start edge
+  GridIndex target = kNoGrid;  ///< far node of the end edge (== end_node for a vertex-less closed curve)
+  int start_dir = -1;          ///< direction start_node -> source
+  int end_dir = -1;            ///< direction target -> end_node (-1: any, vertex-less closed curve)
 };
 
 /// Owned edges of curve c at node n, as directions from n.
@@ -204,10 +204,12 @@ VolumeId side_of(const Embedding& embedding, GridIndex c) {
 
 }  // namespace
 
-bool separates_all(const Embedding& embedding, GridIndex edge, const std::vector<std::pair<VolumeId, VolumeId>>& pairs) {
+bool separates_all(const Embedding& embedding, GridIndex edge,
+                   const std::vector<std::pair<VolumeId, VolumeId>>& pairs) {
   const auto cells = embedding.grid().edge_cells(edge);
   std::array<VolumeId, 4> side{};
-  for (int q = 0; q < 4; ++q) side[static_cast<std::size_t>(q)] = side_of(embedding, cells[static_cast<std::size_t>(q)]);
+  for (int q = 0; q < 4; ++q)
+    side[static_cast<std::size_t>(q)] = side_of(embedding, cells[static_cast<std::size_t>(q)]);
   for (const auto& [a, b] : pairs) {
     bool found = false;
     for (int q = 0; q < 4 && !found; ++q) {
@@ -330,8 +332,9 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
   std::iota(order.begin(), order.end(), 0);
   std::vector<double> lengths(order.size());
   for (CurveId c = 0; c < brep.num_curves(); ++c) lengths[static_cast<std::size_t>(c)] = curve_length(brep, c);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](CurveId a, CurveId b) { return lengths[static_cast<std::size_t>(a)] < lengths[static_cast<std::size_t>(b)]; });
+  std::stable_sort(order.begin(), order.end(), [&](CurveId a, CurveId b) {
+    return lengths[static_cast<std::size_t>(a)] < lengths[static_cast<std::size_t>(b)];
+  });
   std::unordered_map<GridIndex, CurveId> node_curve;  // nodes this stage blocked -> their curve
   std::size_t done = 0;
   // Routes curve c in a tube of `tube` (model units); on success claims its edges and blocks its nodes.

@@ -23,11 +23,11 @@ namespace hexembed {
 
 /// Options of `embed_curve_paths`.
 struct CurvePathOptions {
-  double tube_cells = 1.75;   ///< first search tube radius around the curve, in cells
-  int widenings = 3;          ///< how many times a blocked curve's tube is widened (by 1 cell each)
-  double distance_weight = 4.0;  ///< cost of (distance to the curve / h)^2 per edge
-  double alignment_weight = 3.0; ///< cost of (1 - V_M.V_G) per edge (V_G: curve tangent, eq. 1)
-  double turn_weight = 0.35;     ///< cost of a direction change (paper: fewer direction changes)
+  double tube_cells = 1.75;       ///< first search tube radius around the curve, in cells
+  int widenings = 3;              ///< how many times a blocked curve's tube is widened (by 1 cell each)
+  double distance_weight = 4.0;   ///< cost of (distance to the curve / h)^2 per edge
+  double alignment_weight = 3.0;  ///< cost of (1 - V_M.V_G) per edge (V_G: curve tangent, eq. 1)
+  double turn_weight = 0.35;      ///< cost of a direction change (paper: fewer direction changes)
   /// Walk only along manifold boundary edges of the cells already labelled (the cells of the
   /// curve's volume around each edge form one run of 1 to 3): the chain then lies on the boundary
   /// that the surface stage splits into surfaces. Off: any grid edge (cells decided afterwards).

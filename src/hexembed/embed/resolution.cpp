@@ -44,8 +44,9 @@ ResolutionChoice choose_resolution(const BRepStats& stats, const ResolutionOptio
   if (!options.plane_points.empty() && !out.limited_by_budget) {
     const CommensurateSize c = commensurate_cell_size(options.plane_points, h, options.max_shrink * h);
     if (c.cell_size < h && cells_at(c.cell_size) <= static_cast<double>(options.cell_budget)) {
-      why += fmt::format(" ({:.4g}), shrunk so that grid planes pass through {} of the {} vertex coordinates ({} at {:.4g})",
-                         h, c.on_planes, 3 * options.plane_points.size(), points_on_planes(options.plane_points, h), h);
+      why += fmt::format(
+          " ({:.4g}), shrunk so that grid planes pass through {} of the {} vertex coordinates ({} at {:.4g})", h,
+          c.on_planes, 3 * options.plane_points.size(), points_on_planes(options.plane_points, h), h);
       h = c.cell_size;
       out.commensurate = true;
     }

@@ -27,11 +27,11 @@ struct ResolutionOptions {
 
 /// The chosen size and why.
 struct ResolutionChoice {
-  double cell_size = 0.0;           ///< model units
-  std::int64_t estimated_cells = 0; ///< cells in the model's bounding box at that size
-  bool limited_by_budget = false;   ///< the feature rule wanted smaller cells than the budget allows
-  bool commensurate = false;        ///< shrunk so that more vertices lie on grid planes
-  std::string reason;               ///< one sentence for the user
+  double cell_size = 0.0;            ///< model units
+  std::int64_t estimated_cells = 0;  ///< cells in the model's bounding box at that size
+  bool limited_by_budget = false;    ///< the feature rule wanted smaller cells than the budget allows
+  bool commensurate = false;         ///< shrunk so that more vertices lie on grid planes
+  std::string reason;                ///< one sentence for the user
 };
 
 /// Chooses the cell size from the B-Rep's figures. Never throws for a valid `stats`.

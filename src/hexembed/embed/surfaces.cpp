@@ -222,10 +222,11 @@ EmbedReport label_cells(const BRepQuery& query, const std::vector<VolumeId>& cla
   std::sort(unresolved.begin(), unresolved.end());
   unresolved.erase(std::unique(unresolved.begin(), unresolved.end()), unresolved.end());
   if (!unresolved.empty()) {
-    report.fail(grid, {Dim::Volume, 0}, "non-manifold", grid.node_position(unresolved.front()),
-         fmt::format("{} grid nodes keep a non-manifold arrangement of cells that the vertex and curve stages fixed "
-                     "(features closer than a cell)",
-                     unresolved.size()));
+    report.fail(
+        grid, {Dim::Volume, 0}, "non-manifold", grid.node_position(unresolved.front()),
+        fmt::format("{} grid nodes keep a non-manifold arrangement of cells that the vertex and curve stages fixed "
+                    "(features closer than a cell)",
+                    unresolved.size()));
   }
 
   // Step 3: volumes (4.4): flood fill from the decided interior cells; other pieces are discarded.
@@ -267,16 +268,17 @@ EmbedReport label_cells(const BRepQuery& query, const std::vector<VolumeId>& cla
         keep[static_cast<std::size_t>(i)] = true;
         ++forced_count;
       }
-      if (largest == kNone || comp_info[static_cast<std::size_t>(i)].second > comp_info[static_cast<std::size_t>(largest)].second)
+      if (largest == kNone ||
+          comp_info[static_cast<std::size_t>(i)].second > comp_info[static_cast<std::size_t>(largest)].second)
         largest = i;
     }
     if (forced_count == 0 && largest != kNone) keep[static_cast<std::size_t>(largest)] = true;
     if (largest == kNone) {
       report.fail(grid, {Dim::Volume, v}, "empty volume", grid.origin(),
-           "no cell of the grid lies in this volume (a part thinner than a cell)");
+                  "no cell of the grid lies in this volume (a part thinner than a cell)");
     } else if (forced_count > 1) {
       report.fail(grid, {Dim::Volume, v}, "volume split", grid.origin(),
-           fmt::format("its cells fall into {} pieces (a section thinner than a cell)", forced_count));
+                  fmt::format("its cells fall into {} pieces (a section thinner than a cell)", forced_count));
     }
   }
   for (GridIndex c = 0; c < ncell; ++c) {
@@ -319,7 +321,7 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
     VolumeId v = kNone;
     if (inner_cell(f, &v) == kNoGrid) {
       report.fail(grid, {Dim::Surface, s}, "lost face", grid.face_center(f),
-           "a face captured at one of its vertices or curves is no longer on the volume's boundary");
+                  "a face captured at one of its vertices or curves is no longer on the volume's boundary");
       continue;
     }
     face_surface[f] = s;
@@ -355,10 +357,11 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
     return fmt::format("{} | {}", name(surf.inner), name(surf.outer));
   };
   for (const auto& [pair, f] : leaks) {
-    report.fail(grid, {Dim::Surface, pair.first}, "leak", grid.face_center(f),
-         fmt::format("its faces ({}) meet those of surface {} ({}) away from any curve between them (a gap or wall "
-                     "thinner than a cell, or a curve that could not be embedded)",
-                     sides(pair.first), pair.second, sides(pair.second)));
+    report.fail(
+        grid, {Dim::Surface, pair.first}, "leak", grid.face_center(f),
+        fmt::format("its faces ({}) meet those of surface {} ({}) away from any curve between them (a gap or wall "
+                    "thinner than a cell, or a curve that could not be embedded)",
+                    sides(pair.first), pair.second, sides(pair.second)));
   }
   report_progress(options.progress, "surfaces", 0.8);
 
@@ -401,7 +404,7 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
         if (k > top) top = k, pick = s;
       if (pick != kNone && seeded.count(pick)) {
         report.fail(grid, {Dim::Surface, pick}, "stray faces", grid.face_center(f),
-             fmt::format("{} boundary faces near it are not connected to the rest of it", piece.size()));
+                    fmt::format("{} boundary faces near it are not connected to the rest of it", piece.size()));
       }
       for (GridIndex g : piece) face_surface[g] = pick;
       if (pick != kNone) seeded.insert(pick);
@@ -425,7 +428,8 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
     if (per_surface[static_cast<std::size_t>(s)] == 0) {
       const auto& tri = brep.surfaces[static_cast<std::size_t>(s)].triangles;
       const Vec3 at = tri.empty() ? Vec3::Zero() : brep.points[static_cast<std::size_t>(tri[0][0])];
-      report.fail(grid, {Dim::Surface, s}, "surface lost", tf.to_grid(at), "no grid face could be given to this surface");
+      report.fail(grid, {Dim::Surface, s}, "surface lost", tf.to_grid(at),
+                  "no grid face could be given to this surface");
     }
   }
   report_progress(options.progress, "surfaces", 1.0);

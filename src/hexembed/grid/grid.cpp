@@ -85,12 +85,11 @@ std::array<GridIndex, 6> Grid::cell_faces(GridIndex c) const {
   const Int3 x = cell_coord(c);
   const GridIndex n0 = node_id(x);
   const GridIndex sx = 1, sy = n_[0] + 1, sz = (n_[0] + 1) * (n_[1] + 1);
-  return {face_id(n0, 0), face_id(n0 + sx, 0), face_id(n0, 1), face_id(n0 + sy, 1), face_id(n0, 2), face_id(n0 + sz, 2)};
+  return {face_id(n0, 0),      face_id(n0 + sx, 0), face_id(n0, 1),
+          face_id(n0 + sy, 1), face_id(n0, 2),      face_id(n0 + sz, 2)};
 }
 
-Vec3 Grid::cell_center(GridIndex c) const {
-  return node_position(cell_coord(c)) + Vec3::Constant(0.5 * h_);
-}
+Vec3 Grid::cell_center(GridIndex c) const { return node_position(cell_coord(c)) + Vec3::Constant(0.5 * h_); }
 
 Vec3 Grid::edge_midpoint(GridIndex e) const {
   Vec3 p = node_position(base_node(e));
@@ -194,7 +193,10 @@ GridTransform aligning_transform(const std::vector<Vec3>& points, const std::vec
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
   for (int a = 0; a < 3; ++a) candidates.push_back(es.eigenvectors().col(a).normalized());
   {
-    struct Cluster { Vec3 n; double area; };
+    struct Cluster {
+      Vec3 n;
+      double area;
+    };
     std::vector<Cluster> clusters;
     for (const Vec3& an : area_normals) {
       const double a = an.norm();
@@ -325,15 +327,16 @@ CommensurateSize commensurate_cell_size(const std::vector<Vec3>& points, double 
       if (distinct.empty() || x - distinct.back() > 1e-6 * h_max) distinct.push_back(x);
     if (distinct.size() > kMaxDistinct) {
       std::vector<double> picked;
-      for (std::size_t i = 0; i < kMaxDistinct; ++i) picked.push_back(distinct[i * (distinct.size() - 1) / (kMaxDistinct - 1)]);
+      for (std::size_t i = 0; i < kMaxDistinct; ++i)
+        picked.push_back(distinct[i * (distinct.size() - 1) / (kMaxDistinct - 1)]);
       distinct.swap(picked);
     }
     // Step 2: every gap between consecutive distinct coordinates divided into k cells, where that
     // cell size lies in [h_min, h_max]: the sizes that put both ends of the gap on planes.
     for (std::size_t i = 1; i < distinct.size() && candidates.size() < kMaxCandidates; ++i) {
       const double g = distinct[i] - distinct[i - 1];
-      for (double k = std::max(1.0, std::ceil(g / h_max)); k <= std::floor(g / h_min) && candidates.size() < kMaxCandidates;
-           k += 1.0)
+      for (double k = std::max(1.0, std::ceil(g / h_max));
+           k <= std::floor(g / h_min) && candidates.size() < kMaxCandidates; k += 1.0)
         candidates.push_back(g / k);
     }
   }
@@ -376,8 +379,10 @@ Grid make_grid(const std::vector<Vec3>& points, const std::vector<Vec3>& area_no
   double h = options.cell_size;
   if (options.cells > 0) h = longest / static_cast<double>(options.cells);
   if (!(h > 0) || longest / h > 1e7)
-    throw InvalidInput(fmt::format("grid: a cell size of {:g} gives {:.3g} cells along the longest side ({:g}); "
-                                   "that is not a usable resolution", h, longest / h, longest));
+    throw InvalidInput(
+        fmt::format("grid: a cell size of {:g} gives {:.3g} cells along the longest side ({:g}); "
+                    "that is not a usable resolution",
+                    h, longest / h, longest));
   // Step 3: dimensions with padding, centred on the model's box.
   std::array<std::int64_t, 3> n{};
   Vec3 origin;

@@ -30,9 +30,7 @@ struct GridTransform {
   [[nodiscard]] Vec3 to_model(const Vec3& x) const { return rotation.transpose() * (x - translation); }
   [[nodiscard]] Vec3 vector_to_grid(const Vec3& v) const { return rotation * v; }
   [[nodiscard]] Vec3 vector_to_model(const Vec3& v) const { return rotation.transpose() * v; }
-  [[nodiscard]] bool is_identity() const {
-    return rotation.isIdentity(0.0) && translation.isZero(0.0);
-  }
+  [[nodiscard]] bool is_identity() const { return rotation.isIdentity(0.0) && translation.isZero(0.0); }
 };
 
 /// A Cartesian grid in grid space. Cheap to copy (a few numbers).
@@ -64,9 +62,7 @@ class Grid {
     return i + n_[0] * (j + n_[1] * k);
   }
   [[nodiscard]] GridIndex cell_id(const Int3& c) const { return cell_id(c[0], c[1], c[2]); }
-  [[nodiscard]] Int3 cell_coord(GridIndex c) const {
-    return {c % n_[0], (c / n_[0]) % n_[1], c / (n_[0] * n_[1])};
-  }
+  [[nodiscard]] Int3 cell_coord(GridIndex c) const { return {c % n_[0], (c / n_[0]) % n_[1], c / (n_[0] * n_[1])}; }
   [[nodiscard]] bool node_in_range(const Int3& c) const {
     return c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[0] <= n_[0] && c[1] <= n_[1] && c[2] <= n_[2];
   }
@@ -116,10 +112,10 @@ class Grid {
 
 /// How the grid is sized and placed.
 struct GridOptions {
-  double cell_size = 0.0;       ///< h in model units; 0 = use `cells`
-  std::int64_t cells = 0;       ///< cells along the longest side of the (aligned) box; 0 = use cell_size
-  double padding_cells = 1.5;   ///< empty cells around the model's box on each side
-  bool align = false;           ///< rotate the geometry to its tightest bounding box first
+  double cell_size = 0.0;      ///< h in model units; 0 = use `cells`
+  std::int64_t cells = 0;      ///< cells along the longest side of the (aligned) box; 0 = use cell_size
+  double padding_cells = 1.5;  ///< empty cells around the model's box on each side
+  bool align = false;          ///< rotate the geometry to its tightest bounding box first
   /// Model points (the B-Rep vertices) the grid planes should pass through: along each axis the
   /// grid is shifted by less than half a cell so that the most of them lie on a grid plane (then
   /// axis-parallel planar faces and their curves fall on grid planes and vertices on nodes).

@@ -108,7 +108,6 @@ TEST(Measure, ValenceOfAssembly) {
   EXPECT_NEAR(st.smallest_feature.size, 1.0, 1e-12);
 }
 
-
 TEST(Measure, FeaturesPerEntitySortedAndBelowACellSize) {
   // The cavity box: outer walls 0.05 (x), 0.1 (y, z) thick; curves 3 (outer) and 2.75..2.8 (cavity).
   const BRep b =
@@ -135,12 +134,12 @@ TEST(Measure, FeaturesPerEntitySortedAndBelowACellSize) {
   EXPECT_EQ(features_below(st, 100.0).size(), st.features.size());
 }
 
-
 TEST(Measure, FeatureOfAnEntity) {
   const BRep b = box_brep(Vec3(0, 0, 0), Vec3(1, 2, 3), 2);
   const BRepQuery q(b);
   const BRepStats st = measure_brep(b, q);
-  for (CurveId c = 0; c < b.num_curves(); ++c) EXPECT_NEAR(feature_of(b, st, {Dim::Curve, c}), curve_length(b, c), 1e-12);
+  for (CurveId c = 0; c < b.num_curves(); ++c)
+    EXPECT_NEAR(feature_of(b, st, {Dim::Curve, c}), curve_length(b, c), 1e-12);
   // A vertex: the smallest of its curves (1, 2, 3) and of its surfaces (each 1 wide or 1 thick).
   for (VertexId v = 0; v < b.num_vertices(); ++v) EXPECT_NEAR(feature_of(b, st, {Dim::Vertex, v}), 1.0, 1e-12);
   // The volume: its thinnest direction (x, 1).

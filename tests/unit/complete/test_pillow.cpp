@@ -40,8 +40,8 @@ TEST(PillowSurfaces, BoxGetsOneLayerWithOneBoundaryFaceEach) {
   const auto quads = m.quads;
   const auto owners = m.node_owner;
   const PillowReport r = pillow_surfaces(m);
-  EXPECT_EQ(r.new_hexes, 54);   // one per boundary quad
-  EXPECT_EQ(r.new_nodes, 56);   // 64 nodes, 8 inside
+  EXPECT_EQ(r.new_hexes, 54);  // one per boundary quad
+  EXPECT_EQ(r.new_nodes, 56);  // 64 nodes, 8 inside
   EXPECT_EQ(m.num_hexes(), 27 + 54);
   const auto faces = boundary_faces_per_hex(m);
   for (Index h = 0; h < m.num_hexes(); ++h) EXPECT_EQ(faces[static_cast<std::size_t>(h)], h < 27 ? 0 : 1) << h;
@@ -97,7 +97,6 @@ TEST(PillowCurves, BoxHasNothingToDo) {
   EXPECT_EQ(surfaces, 0);
   EXPECT_EQ(m.num_hexes(), hexes);
 }
-
 
 TEST(PillowCurves, InterfacesKeepTheirQuadsOnBothSides) {
   // Two unit cubes side by side, 2x2x2 hexes each. The interface x = 1 has four rim curves; giving

@@ -135,7 +135,7 @@ TEST(Grid, EdgesAndFacesMatchPositions) {
         Vec3 centre = Vec3::Zero();
         for (int i = 0; i < 4; ++i) {
           EXPECT_NEAR((p[(i + 1) % 4] - p[i]).norm(), h, kTol);  // a square of side h
-          EXPECT_NEAR(p[i][a], p[0][a], kTol);                 // in the plane normal to a
+          EXPECT_NEAR(p[i][a], p[0][a], kTol);                   // in the plane normal to a
           // Counter-clockwise about +a.
           EXPECT_GT((p[(i + 1) % 4] - p[i]).cross(p[(i + 2) % 4] - p[(i + 1) % 4]).dot(unit(a)), 0);
           centre += 0.25 * p[i];
@@ -203,8 +203,7 @@ TEST(Grid, NearestNodeAndContainingCellClamp) {
 
 std::vector<Vec3> box_corners(const Vec3& lo, const Vec3& hi) {
   std::vector<Vec3> out;
-  for (int c = 0; c < 8; ++c)
-    out.emplace_back(c & 1 ? hi[0] : lo[0], c & 2 ? hi[1] : lo[1], c & 4 ? hi[2] : lo[2]);
+  for (int c = 0; c < 8; ++c) out.emplace_back(c & 1 ? hi[0] : lo[0], c & 2 ? hi[1] : lo[1], c & 4 ? hi[2] : lo[2]);
   return out;
 }
 
@@ -380,7 +379,8 @@ TEST(AligningTransform, RotatedCubeUsesFaceNormals) {
 
 INSTANTIATE_TEST_SUITE_P(Rotations, AlignRotated,
                          ::testing::Values(std::make_tuple(25.0, 1.0, 2.0, 3.0), std::make_tuple(10.0, 0.0, 0.0, 1.0),
-                                           std::make_tuple(33.0, -1.0, 0.5, 0.2), std::make_tuple(40.0, 0.3, 1.0, 0.0)));
+                                           std::make_tuple(33.0, -1.0, 0.5, 0.2),
+                                           std::make_tuple(40.0, 0.3, 1.0, 0.0)));
 
 // plane_snap_shift: the shift of the planes base + k h that puts the most coordinates on a plane.
 TEST(PlaneSnapShift, TableOfCases) {
@@ -389,14 +389,14 @@ TEST(PlaneSnapShift, TableOfCases) {
     double base, h, expected;
   };
   const std::vector<Case> cases = {
-      {{}, 0.0, 1.0, 0.0},                          // nothing to snap to
-      {{0.3}, 0.0, 1.0, 0.0},                       // one coordinate: planes stay
-      {{0.3, 1.3}, 0.0, 1.0, 0.3},                  // two agree modulo h
-      {{0.8, 2.8, 0.1}, 0.0, 1.0, -0.2},            // 0.8 -> shift -0.2 (under half a cell)
-      {{0.25, 1.25, 0.5, 1.5, 2.5}, 0.0, 1.0, 0.5}, // the offset shared by three wins over two
-      {{1.0, 2.0, 0.4, 1.4}, 0.0, 1.0, 0.0},        // a tie: the smaller shift (0) wins
-      {{0.35, 0.85, 1.35}, 0.1, 0.5, 0.25},         // base and h other than 0 and 1
-      {{0.9999999999, 1.0000000001}, 0.0, 1.0, 0.0} // the wrap at 1 -> 0 counts as one plane
+      {{}, 0.0, 1.0, 0.0},                           // nothing to snap to
+      {{0.3}, 0.0, 1.0, 0.0},                        // one coordinate: planes stay
+      {{0.3, 1.3}, 0.0, 1.0, 0.3},                   // two agree modulo h
+      {{0.8, 2.8, 0.1}, 0.0, 1.0, -0.2},             // 0.8 -> shift -0.2 (under half a cell)
+      {{0.25, 1.25, 0.5, 1.5, 2.5}, 0.0, 1.0, 0.5},  // the offset shared by three wins over two
+      {{1.0, 2.0, 0.4, 1.4}, 0.0, 1.0, 0.0},         // a tie: the smaller shift (0) wins
+      {{0.35, 0.85, 1.35}, 0.1, 0.5, 0.25},          // base and h other than 0 and 1
+      {{0.9999999999, 1.0000000001}, 0.0, 1.0, 0.0}  // the wrap at 1 -> 0 counts as one plane
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(::testing::PrintToString(c.coords));
@@ -452,9 +452,7 @@ TEST(MakeGrid, PlanesPassThroughTheMostVertices) {
     const double f = (x - g.origin()[a]) / g.spacing();
     return std::abs(f - std::round(f)) < 1e-9;
   };
-  auto face_on_plane = [&](const Grid& g, int a) {
-    return on_plane(g, lo[a], a) || on_plane(g, pts.back()[a], a);
-  };
+  auto face_on_plane = [&](const Grid& g, int a) { return on_plane(g, lo[a], a) || on_plane(g, pts.back()[a], a); };
   const Grid centred = make_grid(pts, {}, o);
   for (int a = 0; a < 3; ++a) EXPECT_FALSE(face_on_plane(centred, a)) << "the test's box is on the centred planes";
   o.plane_points = pts;
@@ -476,7 +474,8 @@ TEST(MakeGrid, PlanesPassThroughTheMostVertices) {
   for (const Vec3& p : pts)
     for (int a = 0; a < 3; ++a) {
       EXPECT_GE(p[a] - tight.origin()[a], -1e-9);
-      EXPECT_LE(p[a], tight.origin()[a] + tight.spacing() * static_cast<double>(tight.cells()[static_cast<std::size_t>(a)]) + 1e-9);
+      EXPECT_LE(p[a], tight.origin()[a] +
+                          tight.spacing() * static_cast<double>(tight.cells()[static_cast<std::size_t>(a)]) + 1e-9);
     }
 }
 
