@@ -16,14 +16,6 @@ namespace hexembed {
 
 namespace {
 
-/// Undirected edge key: (min << 32) | max of two point indices.
-std::uint64_t edge_key(Index a, Index b) {
-  const auto lo = static_cast<std::uint64_t>(std::min(a, b));
-  const auto hi = static_cast<std::uint64_t>(std::max(a, b));
-  return (lo << 32) | hi;
-}
-Index key_lo(std::uint64_t k) { return static_cast<Index>(k >> 32); }
-Index key_hi(std::uint64_t k) { return static_cast<Index>(k & 0xffffffffu); }
 
 /// One directed triangle edge: `forward` when it runs from the smaller point index to the larger.
 struct EdgeRec {
@@ -89,7 +81,7 @@ class Finalizer {
     return fmt::format("({:.9g}, {:.9g}, {:.9g})", x.x(), x.y(), x.z());
   }
   [[nodiscard]] std::string edge_text(std::uint64_t key) const {
-    return fmt::format("({}, {}) at {}-{}", key_lo(key), key_hi(key), at(key_lo(key)), at(key_hi(key)));
+    return fmt::format("({}, {}) at {}-{}", edge_key_lo(key), edge_key_hi(key), at(edge_key_lo(key)), at(edge_key_hi(key)));
   }
 
   // Step 1: every coordinate finite.

@@ -5,9 +5,7 @@
 
 #include "hexembed/mesh/hex_mesh.hpp"
 
-#include <cstdint>
 #include <span>
-#include <utility>
 #include <vector>
 
 namespace hexembed {
@@ -23,12 +21,6 @@ struct Csr {
   }
   [[nodiscard]] Index rows() const { return static_cast<Index>(offsets.size()) - 1; }
 };
-
-/// The key of the undirected edge {a, b} (node ids; the same for (a, b) and (b, a)).
-inline std::uint64_t edge_key(Index a, Index b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
 
 /// Node -> nodes joined to it by a hex edge.
 Csr node_edge_neighbours(const HexMesh& mesh);

@@ -25,6 +25,17 @@ using Vec3 = Eigen::Vector3d;
 /// An integer lattice coordinate (i, j, k) in grid cells.
 using Int3 = std::array<std::int64_t, 3>;
 
+/// Key of the undirected edge {a, b} between two non-negative ids (points, mesh nodes): the smaller
+/// id in the high 32 bits, the larger in the low ones; the same for (a, b) and (b, a).
+inline std::uint64_t edge_key(Index a, Index b) {
+  const auto lo = static_cast<std::uint64_t>(static_cast<std::uint32_t>(a < b ? a : b));
+  const auto hi = static_cast<std::uint64_t>(static_cast<std::uint32_t>(a < b ? b : a));
+  return (lo << 32) | hi;
+}
+/// The smaller and the larger id of an `edge_key`.
+inline Index edge_key_lo(std::uint64_t k) { return static_cast<Index>(k >> 32); }
+inline Index edge_key_hi(std::uint64_t k) { return static_cast<Index>(k & 0xffffffffu); }
+
 /// Dimension of a B-Rep entity: 0 vertex, 1 curve, 2 surface, 3 volume.
 enum class Dim : std::int8_t { Vertex = 0, Curve = 1, Surface = 2, Volume = 3, None = -1 };
 

@@ -27,14 +27,6 @@ namespace {
 // Small helpers
 // ------------------------------------------------------------------------------------------------
 
-/// Undirected edge key (smaller node << 32 | larger node).
-std::uint64_t edge_key(Index a, Index b) {
-  const auto lo = static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(a, b)));
-  const auto hi = static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::max(a, b)));
-  return (lo << 32) | hi;
-}
-Index edge_lo(std::uint64_t k) { return static_cast<Index>(k >> 32); }
-Index edge_hi(std::uint64_t k) { return static_cast<Index>(k & 0xffffffffu); }
 
 /// A quad's nodes sorted: the key of a face regardless of orientation.
 using QuadKey = std::array<Index, 4>;
@@ -449,7 +441,7 @@ class MeshChecker {
     for (std::size_t i = 0; i < owner.size(); ++i) {
       if (i > 0 && owner[i].first == owner[i - 1].first) {
         if (twice++ == 0) {
-          first = fmt::format("edge ({}, {}) belongs to curves {} and {}", edge_lo(owner[i].first), edge_hi(owner[i].first),
+          first = fmt::format("edge ({}, {}) belongs to curves {} and {}", edge_key_lo(owner[i].first), edge_key_hi(owner[i].first),
                               owner[i - 1].second, owner[i].second);
         }
       } else {
@@ -569,8 +561,8 @@ class MeshChecker {
       std::vector<Index> ends_of;
       ends_of.reserve(2 * es.size());
       for (std::uint64_t e : es) {
-        ends_of.push_back(edge_lo(e));
-        ends_of.push_back(edge_hi(e));
+        ends_of.push_back(edge_key_lo(e));
+        ends_of.push_back(edge_key_hi(e));
       }
       std::sort(ends_of.begin(), ends_of.end());
       std::vector<Index> adj_nodes, ends;
@@ -587,7 +579,7 @@ class MeshChecker {
       auto local = [&](Index n) {
         return static_cast<Index>(std::lower_bound(adj_nodes.begin(), adj_nodes.end(), n) - adj_nodes.begin());
       };
-      for (std::uint64_t e : es) pieces_uf.unite(local(edge_lo(e)), local(edge_hi(e)));
+      for (std::uint64_t e : es) pieces_uf.unite(local(edge_key_lo(e)), local(edge_key_hi(e)));
       std::vector<Index> roots;
       for (std::size_t i = 0; i < adj_nodes.size(); ++i) roots.push_back(pieces_uf.find(static_cast<Index>(i)));
       const std::size_t pieces = count_distinct(std::move(roots));
@@ -623,8 +615,8 @@ class MeshChecker {
       if (!facts_.curve_present[c]) continue;
       std::vector<Index> nodes;
       for (std::uint64_t e : facts_.curve_edges[c]) {
-        nodes.push_back(edge_lo(e));
-        nodes.push_back(edge_hi(e));
+        nodes.push_back(edge_key_lo(e));
+        nodes.push_back(edge_key_hi(e));
       }
       sort_unique(nodes);
       const EntityRef want{Dim::Curve, static_cast<Index>(c)};
@@ -637,8 +629,8 @@ class MeshChecker {
       std::vector<Index> on_curve;
       for (Index c : t_.surface_curves[s]) {
         for (std::uint64_t e : facts_.curve_edges[static_cast<std::size_t>(c)]) {
-          on_curve.push_back(edge_lo(e));
-          on_curve.push_back(edge_hi(e));
+          on_curve.push_back(edge_key_lo(e));
+          on_curve.push_back(edge_key_hi(e));
         }
       }
       sort_unique(on_curve);
@@ -879,8 +871,8 @@ class BRepChecker {
       if (!f_.curve_present[static_cast<std::size_t>(c)]) continue;
       std::vector<Index> nodes;
       for (std::uint64_t e : f_.curve_edges[static_cast<std::size_t>(c)]) {
-        nodes.push_back(edge_lo(e));
-        nodes.push_back(edge_hi(e));
+        nodes.push_back(edge_key_lo(e));
+        nodes.push_back(edge_key_hi(e));
       }
       sort_unique(nodes);
       curve_items_[c] = std::move(nodes);
@@ -982,7 +974,7 @@ class BRepChecker {
     std::string first_curve;
     for (const auto& [c, cc] : c2c_) {
       double lm = 0.0;
-      for (std::uint64_t e : f_.curve_edges[static_cast<std::size_t>(c)]) lm += (node(edge_lo(e)) - node(edge_hi(e))).norm();
+      for (std::uint64_t e : f_.curve_edges[static_cast<std::size_t>(c)]) lm += (node(edge_key_lo(e)) - node(edge_key_hi(e))).norm();
       const double lc = curve_length_[static_cast<std::size_t>(cc)];
       if (lm < 0.9 * lc - 2 * f_.h) {
         if (short_curves++ == 0) first_curve = fmt::format("curve {} {:.3g} vs {:.3g}", c, lm, lc);
