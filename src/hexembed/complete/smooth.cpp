@@ -9,7 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <unordered_map>
+#include <utility>
 
 namespace hexembed {
 
@@ -50,15 +50,11 @@ std::vector<int> colour_nodes(const HexMesh& mesh, const Csr& hexes_of, int* cou
 /// the node is, searched over the node's freedom (a pattern search with projection).
 class NodeOptimiser {
  public:
-  /// `curve_nb`: per node, its neighbours along the mesh lines of its curve (empty off curves).
+  /// `curve_nb`: per node, its neighbours along the mesh lines of its curve with the length of
+  /// that line before smoothing (empty off curves).
   NodeOptimiser(const BRepQuery& q, const HexMesh& m, const Csr& hexes_of, const Csr& edge_nb,
-                const std::vector<std::vector<Index>>& curve_nb, int rounds)
-      : q_(q), m_(m), hexes_of_(hexes_of), edge_nb_(edge_nb), curve_nb_(curve_nb), rounds_(rounds) {
-    for (std::size_t n = 0; n < curve_nb.size(); ++n)
-      for (Index w : curve_nb[n])
-        start_gap_.emplace(edge_key(static_cast<Index>(n), w),
-                           (m.nodes[n] - m.nodes[static_cast<std::size_t>(w)]).norm());
-  }
+                const std::vector<std::vector<std::pair<Index, double>>>& curve_nb, int rounds)
+      : q_(q), m_(m), hexes_of_(hexes_of), edge_nb_(edge_nb), curve_nb_(curve_nb), rounds_(rounds) {}
 
   /// Untangling phase: the smallest unnormalised corner determinant comes first in comparisons
   /// (maximising it untangles; the normalised value saturates at -1 and cannot).
@@ -153,12 +149,12 @@ class NodeOptimiser {
     const Vec3 x0 = x;
     auto keeps_order = [&](const Vec3& y) {
       if (owner.dim != Dim::Curve) return true;
-      for (Index w : curve_nb_[static_cast<std::size_t>(n)]) {
+      for (const auto& [w, start_gap] : curve_nb_[static_cast<std::size_t>(n)]) {
         const Vec3& xw = m_.nodes[static_cast<std::size_t>(w)];
         const Vec3 d0 = x0 - xw;
         const double d0n = d0.norm();
         if (!(d0n > 0)) continue;
-        if ((y - xw).dot(d0) / d0n <= 0.3 * start_gap_.at(edge_key(n, w))) return false;
+        if ((y - xw).dot(d0) / d0n <= 0.3 * start_gap) return false;
       }
       return true;
     };
@@ -202,8 +198,7 @@ class NodeOptimiser {
   const HexMesh& m_;
   const Csr& hexes_of_;
   const Csr& edge_nb_;
-  const std::vector<std::vector<Index>>& curve_nb_;
-  std::unordered_map<std::uint64_t, double> start_gap_;  ///< curve line -> its length before smoothing
+  const std::vector<std::vector<std::pair<Index, double>>>& curve_nb_;
   int rounds_;
   bool untangle_ = false;
 };
@@ -224,11 +219,12 @@ SmoothReport smooth_mesh(const BRepQuery& query, HexMesh& mesh, const SmoothOpti
   const Csr hexes_of = node_hexes(mesh);
   const Csr edge_nb = node_edge_neighbours(mesh);
   const std::vector<int> colour = colour_nodes(mesh, hexes_of, &report.colours);
-  std::vector<std::vector<Index>> curve_nb(nn);  // neighbours along each curve's mesh lines
-  for (std::size_t l = 0; l < mesh.lines.size(); ++l) {
-    const Index a = mesh.lines[l][0], b = mesh.lines[l][1];
-    curve_nb[static_cast<std::size_t>(a)].push_back(b);
-    curve_nb[static_cast<std::size_t>(b)].push_back(a);
+  // Neighbours along each curve's mesh lines, with the line's length before smoothing.
+  std::vector<std::vector<std::pair<Index, double>>> curve_nb(nn);
+  for (const auto& [a, b] : mesh.lines) {
+    const double gap = (mesh.nodes[static_cast<std::size_t>(a)] - mesh.nodes[static_cast<std::size_t>(b)]).norm();
+    curve_nb[static_cast<std::size_t>(a)].emplace_back(b, gap);
+    curve_nb[static_cast<std::size_t>(b)].emplace_back(a, gap);
   }
   NodeOptimiser opt(query, mesh, hexes_of, edge_nb, curve_nb, options.node_rounds);
   std::vector<double> sj(nh);
