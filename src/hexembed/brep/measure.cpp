@@ -16,9 +16,6 @@ namespace hexembed {
 
 namespace {
 
-/// Orders candidate features (see smaller_feature): the result does not depend on the thread count.
-bool smaller(const FeatureSize& x, const FeatureSize& y) { return smaller_feature(x, y); }
-
 /// The point at half the arc length of a curve.
 Vec3 curve_midpoint(const BRep& brep, CurveId c, double length) {
   const auto& p = brep.curves[c].points;
@@ -98,7 +95,7 @@ std::vector<FeatureSize> ray_features(const BRep& brep, const BRepQuery& query, 
         f.b = {Dim::Surface, hit.surface};
         f.kind = entered == kNone ? "narrow gap" : "thin wall";
         auto [it, fresh] = local.try_emplace(s, f);
-        if (!fresh && smaller(f, it->second)) it->second = f;
+        if (!fresh && smaller_feature(f, it->second)) it->second = f;
       }
     }
     per_chunk[ci] = std::move(local);
@@ -106,7 +103,7 @@ std::vector<FeatureSize> ray_features(const BRep& brep, const BRepQuery& query, 
   std::vector<FeatureSize> best(brep.surfaces.size(), none);
   for (const auto& chunk : per_chunk)
     for (const auto& [s, f] : chunk)
-      if (smaller(f, best[static_cast<std::size_t>(s)])) best[static_cast<std::size_t>(s)] = f;
+      if (smaller_feature(f, best[static_cast<std::size_t>(s)])) best[static_cast<std::size_t>(s)] = f;
   return best;
 }
 
@@ -182,7 +179,7 @@ BRepStats measure_brep(const BRep& brep, const BRepQuery& query) {
     f.a = {Dim::Curve, c};
     f.kind = "short curve";
     if (std::isfinite(f.size)) st.features.push_back(f);
-    if (smaller(f, best)) best = f;
+    if (smaller_feature(f, best)) best = f;
   }
   // Narrow surfaces: the width w of the rectangle with the surface's area A and perimeter P
   // (A = wL, P = 2(w + L)): exact for rectangles and strips, a quarter of the perimeter for round
@@ -209,16 +206,16 @@ BRepStats measure_brep(const BRep& brep, const BRepQuery& query) {
     f.a = {Dim::Surface, s};
     f.kind = "narrow surface";
     per_surface[static_cast<std::size_t>(s)] = f;
-    if (smaller(f, best)) best = f;
+    if (smaller_feature(f, best)) best = f;
   }
   const std::vector<FeatureSize> rays = ray_features(brep, query, st.diagonal);
   for (std::size_t s = 0; s < rays.size(); ++s) {
-    if (smaller(rays[s], per_surface[s])) per_surface[s] = rays[s];
-    if (smaller(rays[s], best)) best = rays[s];
+    if (smaller_feature(rays[s], per_surface[s])) per_surface[s] = rays[s];
+    if (smaller_feature(rays[s], best)) best = rays[s];
   }
   for (const FeatureSize& f : per_surface)
     if (std::isfinite(f.size)) st.features.push_back(f);
-  std::sort(st.features.begin(), st.features.end(), smaller);
+  std::sort(st.features.begin(), st.features.end(), smaller_feature);
   if (std::isfinite(best.size)) st.smallest_feature = best;
   return st;
 }
