@@ -232,15 +232,15 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   if (cmd.placement >= static_cast<int>(placements.size()))
     throw InvalidInput(
         fmt::format("--placement {}: only placements 0 to {} apply here", cmd.placement, placements.size() - 1));
+  // The first placement's grid, made once: its attempt and the quarter-cell offset both use it.
+  const Grid first_grid = make_grid(grid_points, grid_normals, placements[0]);
+  if (placements.size() > 2)
+    for (Vec3& p : placements[2].plane_points)
+      p += first_grid.transform().vector_to_model(Vec3::Constant(0.25 * first_grid.spacing()));
   for (std::size_t pi = 0; pi < placements.size(); ++pi) {
     if (cmd.placement >= 0 && static_cast<int>(pi) != cmd.placement) continue;
-    if (pi == 2) {
-      // A quarter cell off the first placement's planes (the spacing is that of the first grid).
-      const Grid first = make_grid(grid_points, grid_normals, placements[0]);
-      for (Vec3& p : placements[pi].plane_points)
-        p += first.transform().vector_to_model(Vec3::Constant(0.25 * first.spacing()));
-    }
-    Attempt at = run_attempt(cmd, common, brep, query, io, make_grid(grid_points, grid_normals, placements[pi]),
+    Attempt at = run_attempt(cmd, common, brep, query, io,
+                             pi == 0 ? first_grid : make_grid(grid_points, grid_normals, placements[pi]),
                              placements[pi].plane_points.empty(), baseline, bar, report, fine, fine_tried);
     const bool better = !chosen || (at.ok && !chosen->ok) || (at.er.ok() && !chosen->er.ok());
     if (better) chosen = std::move(at);
