@@ -14,22 +14,27 @@
 namespace hexembed {
 namespace {
 
+/// A quad's nodes sorted: the same key for a quad and the hex face it lies on.
+std::array<Index, 4> sorted(std::array<Index, 4> k) {
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
+/// Face f (a row of kHexFaces) of hex h, sorted.
+template <class Face>
+std::array<Index, 4> sorted_face(const std::array<Index, 8>& h, const Face& f) {
+  return sorted({h[static_cast<std::size_t>(f[0])], h[static_cast<std::size_t>(f[1])],
+                 h[static_cast<std::size_t>(f[2])], h[static_cast<std::size_t>(f[3])]});
+}
+
 /// Per hex, how many of its faces are quads of the mesh.
 std::vector<int> boundary_faces_per_hex(const HexMesh& m) {
   std::set<std::array<Index, 4>> quads;
-  for (auto q : m.quads) {
-    std::sort(q.begin(), q.end());
-    quads.insert(q);
-  }
+  for (const auto& q : m.quads) quads.insert(sorted(q));
   std::vector<int> out;
   for (const auto& h : m.hexes) {
     int n = 0;
-    for (const auto& f : kHexFaces) {
-      std::array<Index, 4> k{h[static_cast<std::size_t>(f[0])], h[static_cast<std::size_t>(f[1])],
-                             h[static_cast<std::size_t>(f[2])], h[static_cast<std::size_t>(f[3])]};
-      std::sort(k.begin(), k.end());
-      n += quads.count(k) ? 1 : 0;
-    }
+    for (const auto& f : kHexFaces) n += quads.count(sorted_face(h, f)) ? 1 : 0;
     out.push_back(n);
   }
   return out;
@@ -131,17 +136,10 @@ TEST(PillowCurves, InterfacesKeepTheirQuadsOnBothSides) {
   // Every interface quad is still a face of two hexes (one per side), every other quad of one.
   std::map<std::array<Index, 4>, int> uses;
   for (const auto& h : m.hexes)
-    for (const auto& f : kHexFaces) {
-      std::array<Index, 4> k{h[static_cast<std::size_t>(f[0])], h[static_cast<std::size_t>(f[1])],
-                             h[static_cast<std::size_t>(f[2])], h[static_cast<std::size_t>(f[3])]};
-      std::sort(k.begin(), k.end());
-      ++uses[k];
-    }
+    for (const auto& f : kHexFaces) ++uses[sorted_face(h, f)];
   for (std::size_t q = 0; q < m.quads.size(); ++q) {
-    auto k = m.quads[q];
-    std::sort(k.begin(), k.end());
     const int want = m.quad_surface[q] == iface ? 2 : 1;
-    EXPECT_EQ(uses[k], want) << "quad " << q << " of surface " << m.quad_surface[q];
+    EXPECT_EQ(uses[sorted(m.quads[q])], want) << "quad " << q << " of surface " << m.quad_surface[q];
   }
 }
 

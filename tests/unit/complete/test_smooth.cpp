@@ -76,12 +76,6 @@ TEST(Smooth, GoodMeshIsLeftAlone) {
   EXPECT_EQ(m.nodes, nodes);
 }
 
-}  // namespace
-}  // namespace hexembed
-
-namespace hexembed {
-namespace {
-
 TEST(Smooth, CurveNodesKeepTheirOrderAndPartOfTheirGap) {
   // A scrambled box: the untangler is free to move curve nodes along the box edges; none may pass
   // or fall onto its neighbour on the curve (each line keeps >= 30 % of its length before).
