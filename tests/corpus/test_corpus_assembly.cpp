@@ -47,10 +47,8 @@ TEST_P(AssemblyModel, PassesHexcheckAtTheDefaultResolution) {
   ASSERT_EQ(rc, 0) << out;
   // More than one block: the mesh is an assembly's, not one merged volume.
   EXPECT_GE(msh_volume_entities(msh), 2);
-  const std::string thresholds = std::string(stage) == "final" ? " --min-sj 0.2" : "";
-  const int hc = hexembed::test::run_command("/usr/bin/python3 " + hexembed::test::hexcheck_path().string() + " " +
-                                                 msh.string() + " --cad " + model.string() + thresholds,
-                                             &out);
+  const std::string thresholds = std::string(stage) == "final" ? "--min-sj 0.2" : "";
+  const int hc = hexembed::test::run_hexcheck(msh, model, thresholds, &out);
   EXPECT_EQ(hc, 0) << out;
 }
 

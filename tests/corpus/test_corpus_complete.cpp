@@ -29,10 +29,7 @@ TEST_P(FinalPaperModel, PassesHexcheckWithCompletionThresholds) {
                                              &out);
   ASSERT_EQ(rc, 0) << out;
   ASSERT_TRUE(fs::exists(exo));
-  const int hc = hexembed::test::run_command("/usr/bin/python3 " + hexembed::test::hexcheck_path().string() + " " +
-                                                 msh.string() + " --cad " + model.string() +
-                                                 " --min-sj 0.2 --max-dist-cells 0.05",
-                                             &out);
+  const int hc = hexembed::test::run_hexcheck(msh, model, "--min-sj 0.2 --max-dist-cells 0.05", &out);
   EXPECT_EQ(hc, 0) << out;
 }
 

@@ -58,8 +58,7 @@ Verdict run(const fs::path& model, const std::string& method, std::int64_t cells
   if (with_hexcheck && mesh.num_hexes() > 0) {
     const fs::path out = test::temp_dir("corpus_embed") / (model.stem().string() + "_" + method + ".msh");
     write_msh(mesh, out);
-    v.hexcheck = test::run_command("/usr/bin/python3 " + test::hexcheck_path().string() + " " + out.string() +
-                                   " --cad " + model.string() + " >/dev/null");
+    v.hexcheck = test::run_hexcheck(out, model);  // the output is captured and dropped
     const HexMesh back = read_msh(out);
     v.check_file = verify_against_brep(back, brep, query, vo).ok() ? 0 : 1;
   }

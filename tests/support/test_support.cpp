@@ -58,4 +58,10 @@ fs::path hexcheck_path() {
   return fs::exists(p) ? p : fs::path();
 }
 
+int run_hexcheck(const fs::path& mesh, const fs::path& cad, const std::string& options, std::string* output) {
+  return run_command("/usr/bin/python3 " + hexcheck_path().string() + " " + mesh.string() + " --cad " + cad.string() +
+                         (options.empty() ? "" : " " + options),
+                     output);
+}
+
 }  // namespace hexembed::test
