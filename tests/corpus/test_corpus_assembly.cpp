@@ -66,3 +66,27 @@ INSTANTIATE_TEST_SUITE_P(Assemblies, AssemblyModel,
                          });
 
 }  // namespace
+
+namespace {
+
+// The six nested cylinders of c2d_multi_volume_cylinders have interfaces whose quads fold on the
+// circles (a staircase along a curve). Without the two-sided curve sheet of pillow_curves those
+// quads keep a straight angle after projection: at a cell of 8 the final stage used to end with 44
+// inverted hexes. Coarser than the default (4) to keep hexcheck's run short.
+TEST(AssemblyInterfaces, NestedCylindersFinalPassesWithTwoSidedCurveSheets) {
+  const fs::path model = hexembed::test::shared_model("visible/c2d_multi_volume_cylinders.stp");
+  if (model.empty()) GTEST_SKIP() << "../shared/models/visible/c2d_multi_volume_cylinders.stp absent";
+  if (!hexembed::test::have_python_oracles()) GTEST_SKIP() << "/usr/bin/python3 lacks gmsh/numpy/scipy for hexcheck.py";
+  const fs::path dir = hexembed::test::temp_dir("assembly_cylinders_final");
+  const fs::path msh = dir / "m.msh";
+  const std::string exe = std::string(HEXEMBED_BINARY_DIR) + "/hexembed";
+  std::string out;
+  const int rc =
+      hexembed::test::run_command(exe + " mesh " + model.string() + " --cell-size 8 -o " + msh.string() + " -q", &out);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_EQ(msh_volume_entities(msh), 6);
+  const int hc = hexembed::test::run_hexcheck(msh, model, "--min-sj 0.2", &out);
+  EXPECT_EQ(hc, 0) << out;
+}
+
+}  // namespace

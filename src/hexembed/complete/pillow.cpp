@@ -191,10 +191,8 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
   std::vector<Layer> layers;
   for (Index s = 0; s < topo.num_surfaces(); ++s) {
     if (!folds[static_cast<std::size_t>(s)]) continue;
-    // An interface keeps its quads where they are: moving them onto one side's copies would tear
-    // them from the other side's hexes (the surface sheets already put a layer on each side).
     const auto& sv = topo.surface_volumes[static_cast<std::size_t>(s)];
-    if (sv[0] != kNone && sv[1] != kNone) continue;
+    const bool interface = sv[0] != kNone && sv[1] != kNone && sv[0] != sv[1];
     std::map<Index, std::pair<std::vector<Index>, std::vector<Index>>> by_volume;  // volume -> hexes, tops
     for (Index q : quads_of[static_cast<std::size_t>(s)]) {
       if (corner_quad(q)) continue;
@@ -211,6 +209,18 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
         }
       }
     }
+    // An interface gets one layer made of both sides' hexes: its quads are then inside the layer,
+    // and the sheet around it crosses the interface along the rim (two-sided; moving the quads onto
+    // one side's copies would tear them from the other side's hexes).
+    if (interface) {
+      std::vector<Index> hs, ts;
+      for (auto& [v, ht] : by_volume) {
+        hs.insert(hs.end(), ht.first.begin(), ht.first.end());
+        ts.insert(ts.end(), ht.second.begin(), ht.second.end());
+      }
+      by_volume.clear();
+      by_volume[kNone] = {std::move(hs), std::move(ts)};
+    }
     for (auto& [v, ht] : by_volume) {
       auto& [hs, ts] = ht;
       std::sort(hs.begin(), hs.end());
@@ -226,8 +236,9 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
     report_progress(options.progress, "pillow curves", static_cast<double>(li) / static_cast<double>(layers.size()));
     const Layer& L = layers[li];
     const Index s = L.surface;
-    const Index v = L.volume;
+    const Index v = L.volume;  // kNone: an interface's two-sided layer
     const bool inner = topo.surface_volumes[static_cast<std::size_t>(s)][0] == v;
+    const Index first_side = topo.surface_volumes[static_cast<std::size_t>(s)][0];
     // The layer's top quads (not in the sheet), their nodes and how often each of their edges occurs.
     std::set<FaceKey> tops;
     std::set<Index> rim_nodes;
@@ -248,21 +259,29 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
         ++count[face_key({hex[static_cast<std::size_t>(f[0])], hex[static_cast<std::size_t>(f[1])],
                           hex[static_cast<std::size_t>(f[2])], hex[static_cast<std::size_t>(f[3])]})];
     }
-    std::vector<std::array<Index, 4>> sheet;  // oriented out of the layer
+    struct SheetFace {
+      std::array<Index, 4> face;  ///< oriented out of the layer
+      Index volume;               ///< of the layer hex it bounds
+    };
+    std::vector<SheetFace> sheet;
+    std::map<Index, Index> volume_at;  // sheet node -> volume of a layer hex at it (rim nodes aside)
     for (Index h : L.hexes) {
       const auto& hex = mesh.hexes[static_cast<std::size_t>(h)];
+      const Index hv = mesh.hex_volume[static_cast<std::size_t>(h)];
       for (const auto& f : kHexFaces) {
         const std::array<Index, 4> face{hex[static_cast<std::size_t>(f[0])], hex[static_cast<std::size_t>(f[1])],
                                         hex[static_cast<std::size_t>(f[2])], hex[static_cast<std::size_t>(f[3])]};
         const FaceKey k = face_key(face);
-        if (count[k] == 1 && !tops.count(k)) sheet.push_back(face);
+        if (count[k] != 1 || tops.count(k)) continue;
+        sheet.push_back({face, hv});
+        for (Index n : face) volume_at.emplace(n, hv);
       }
     }
     if (sheet.empty()) continue;
     // Copies of the sheet's nodes: rim nodes become the surface's, the others interior.
     std::map<Index, Index> copy;
-    for (const auto& f : sheet)
-      for (Index n : f) copy.emplace(n, kNone);
+    for (const auto& sf : sheet)
+      for (Index n : sf.face) copy.emplace(n, kNone);
     std::map<Index, std::pair<Vec3, int>> layer_centre;  // node -> sum of layer hex centres at it, count
     for (Index h : L.hexes) {
       Vec3 c = Vec3::Zero();
@@ -273,12 +292,30 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
         ++it->second.second;
       }
     }
+    // Two-sided: the layer's hexes lie on both sides of a rim node, so their mean centre is about
+    // the node itself; its copy moves along the surface instead, towards the centres of the
+    // surface's quads at it.
+    std::map<Index, std::pair<Vec3, int>> top_centre;  // rim node -> sum of top quad centres at it, count
+    if (v == kNone)
+      for (Index q : L.tops) {
+        const auto& quad = mesh.quads[static_cast<std::size_t>(q)];
+        Vec3 c = Vec3::Zero();
+        for (Index k : quad) c += mesh.nodes[static_cast<std::size_t>(k)];
+        for (Index k : quad) {
+          auto it = top_centre.try_emplace(k, Vec3::Zero(), 0).first;
+          it->second.first += c / 4.0;
+          ++it->second.second;
+        }
+      }
     for (auto& [n, c] : copy) {
       c = static_cast<Index>(mesh.nodes.size());
       const Vec3 p = mesh.nodes[static_cast<std::size_t>(n)];
-      auto it = layer_centre.find(n);
-      mesh.nodes.push_back(it == layer_centre.end() ? p : Vec3(p + 0.25 * (it->second.first / it->second.second - p)));
-      mesh.node_owner.push_back(rim_nodes.count(n) ? EntityRef{Dim::Surface, s} : EntityRef{Dim::Volume, v});
+      const auto& centres = v == kNone && rim_nodes.count(n) ? top_centre : layer_centre;
+      const auto it = centres.find(n);
+      mesh.nodes.push_back(it == centres.end() ? p : Vec3(p + 0.25 * (it->second.first / it->second.second - p)));
+      // Off the rim a sheet node is inside one volume (only the surface's own nodes are on both sides).
+      mesh.node_owner.push_back(rim_nodes.count(n) ? EntityRef{Dim::Surface, s}
+                                                   : EntityRef{Dim::Volume, volume_at.at(n)});
     }
     report.new_nodes += static_cast<Index>(copy.size());
     // The layer and the surface's quads move onto the copies.
@@ -294,11 +331,14 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
       }
     // New hexes between each sheet face and its copy; their side faces on the rim's curve edges
     // (edges of exactly one top quad of the layer) are new quads of the surface.
-    for (const auto& f : sheet) {
+    for (const auto& [f, hv] : sheet) {
       const std::array<Index, 8> hex = hex_on_face(f, copy);
       mesh.hexes.push_back(hex);
-      mesh.hex_volume.push_back(v);
+      mesh.hex_volume.push_back(hv);
+      // Two-sided: the rim quad between the new hexes of both sides is written once, from the side
+      // whose outward normal the surface's quads carry.
       ++report.new_hexes;
+      if (v == kNone && hv != first_side) continue;
       for (std::size_t k = 0; k < 4; ++k) {
         const Index a = f[k], b = f[(k + 1) % 4];
         if (!rim_nodes.count(a) || !rim_nodes.count(b)) continue;
@@ -310,7 +350,7 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
                                           hex[static_cast<std::size_t>(hf[2])], hex[static_cast<std::size_t>(hf[3])]};
           if (face_key(face) != face_key({a, b, copy.at(b), copy.at(a)})) continue;
           std::array<Index, 4> quad = face;
-          if (!inner) std::swap(quad[1], quad[3]);
+          if (v != kNone && !inner) std::swap(quad[1], quad[3]);
           mesh.quads.push_back(quad);
           mesh.quad_surface.push_back(s);
         }

@@ -47,8 +47,9 @@ bool quad_folds_on_curve(const HexMesh& mesh, Index q);
 /// layers under different surfaces are then disjoint). The nodes of the sheet are copied (a quarter of the way into the
 /// layer): rim nodes of the surface become surface nodes, the others interior nodes. Deterministic (surfaces in id
 /// order). `report.new_nodes/new_hexes` count what this call added; the returned `surfaces` how many surfaces got a
-/// sheet. Interfaces (a volume on both sides) get no curve sheet: the layer moves the surface's quads onto its copies,
-/// which would tear an interface from the other side's hexes; their folds are left to smoothing.
+/// sheet. An interface (a volume on both sides) gets one two-sided layer, the hexes under its quads on both sides: its
+/// quads are inside that layer and move with it, the sheet crosses the interface along the rim, and each sheet hex
+/// belongs to the volume of the layer hex it caps; the new rim quads are faces shared by the two sides' sheet hexes.
 PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options = {}, Index* surfaces = nullptr);
 
 }  // namespace hexembed

@@ -103,7 +103,7 @@ TEST(PillowCurves, BoxHasNothingToDo) {
   EXPECT_EQ(m.num_hexes(), hexes);
 }
 
-TEST(PillowCurves, InterfacesKeepTheirQuadsOnBothSides) {
+TEST(PillowCurves, InterfacesGetATwoSidedSheet) {
   // Two unit cubes side by side, 2x2x2 hexes each. The interface x = 1 has four rim curves; giving
   // two of them one curve id makes the interface's corner quad fold on that curve, the case where a
   // curve sheet used to move the interface quads onto one side's copies and tear them from the
@@ -132,7 +132,23 @@ TEST(PillowCurves, InterfacesKeepTheirQuadsOnBothSides) {
     }
   ASSERT_TRUE(merged) << "two rim curves merged should fold a corner quad of the interface";
   pillow_surfaces(m);
-  pillow_curves(m);
+  // The merged curves break the B-Rep tables on purpose (curve j keeps its id but loses its lines):
+  // the sheet must add no finding of its own.
+  const VerifyReport before = verify_mesh(m);
+  Index surfaces = 0;
+  const PillowReport r = pillow_curves(m, {}, &surfaces);
+  // The interface gets a two-sided sheet: its fold is gone and the mesh is still valid.
+  EXPECT_EQ(surfaces, 1);
+  EXPECT_GT(r.new_hexes, 0);
+  EXPECT_EQ(folding_quads(m), 0);
+  const VerifyReport after = verify_mesh(m);
+  EXPECT_EQ(after.failures, before.failures);
+  EXPECT_EQ(after.surface_euler, before.surface_euler);
+  // The sheet's hexes on each side belong to that side's volume: both volumes gain hexes.
+  std::map<Index, Index> per_volume;
+  for (Index v : m.hex_volume) ++per_volume[v];
+  EXPECT_EQ(per_volume.size(), 2u);
+  EXPECT_EQ(per_volume[0], per_volume[1]);  // the model is symmetric about the interface
   // Every interface quad is still a face of two hexes (one per side), every other quad of one.
   std::map<std::array<Index, 4>, int> uses;
   for (const auto& h : m.hexes)
