@@ -52,9 +52,19 @@ class NodeOptimiser {
  public:
   /// `curve_nb`: per node, its neighbours along the mesh lines of its curve with the length of
   /// that line before smoothing (empty off curves).
+  /// `edge_start`: the length of each hex edge of `edge_nb` (parallel to its items) before
+  /// smoothing; `min_edge_fraction`: how far a move may shorten one (see SmoothOptions).
   NodeOptimiser(const BRepQuery& q, const HexMesh& m, const Csr& hexes_of, const Csr& edge_nb,
+                const std::vector<double>& edge_start, double min_edge_fraction,
                 const std::vector<std::vector<std::pair<Index, double>>>& curve_nb, int rounds)
-      : q_(q), m_(m), hexes_of_(hexes_of), edge_nb_(edge_nb), curve_nb_(curve_nb), rounds_(rounds) {}
+      : q_(q),
+        m_(m),
+        hexes_of_(hexes_of),
+        edge_nb_(edge_nb),
+        edge_start_(edge_start),
+        min_edge_fraction_(min_edge_fraction),
+        curve_nb_(curve_nb),
+        rounds_(rounds) {}
 
   /// Untangling phase: the smallest unnormalised corner determinant comes first in comparisons
   /// (maximising it untangles; the normalised value saturates at -1 and cannot).
@@ -158,6 +168,19 @@ class NodeOptimiser {
       }
       return true;
     };
+    // No hex edge at the node gets shorter than `min_edge_fraction` of its length before smoothing
+    // (or than it already is): the scaled Jacobian does not see a hex flattened into a pancake, and
+    // without this the sheets' hexes get edge ratios of 1e3 and more.
+    const auto first = static_cast<std::size_t>(edge_nb_.offsets[static_cast<std::size_t>(n)]);
+    auto keeps_edges = [&](const Vec3& y) {
+      for (std::size_t j = 0; j < nb.size(); ++j) {
+        const Vec3& xw = m_.nodes[static_cast<std::size_t>(nb[j])];
+        const double floor = std::min(min_edge_fraction_ * edge_start_[first + j], (x0 - xw).norm());
+        if ((y - xw).norm() < floor) return false;
+      }
+      return true;
+    };
+    auto allowed = [&](const Vec3& y) { return keeps_order(y) && keeps_edges(y); };
     len /= static_cast<double>(nb.size());
     mean /= static_cast<double>(nb.size());
     Score f = objective(n, x, len);
@@ -165,7 +188,7 @@ class NodeOptimiser {
     {
       const Vec3 y = project(mean);
       const Score fy = objective(n, y, len);
-      if (keeps_order(y) && fy.better_than(f)) x = y, f = fy;
+      if (allowed(y) && fy.better_than(f)) x = y, f = fy;
     }
     double step = len / 3.0;
     for (int r = 0; r < rounds_; ++r) {
@@ -174,7 +197,7 @@ class NodeOptimiser {
       for (int d = 0; d < ndirs; ++d)
         for (double sign : {1.0, -1.0}) {
           const Vec3 y = slide(x + sign * step * dirs[static_cast<std::size_t>(d)]);
-          if (!keeps_order(y)) continue;
+          if (!allowed(y)) continue;
           const Score fy = objective(n, y, len);
           if (fy.better_than(fbest)) best = y, fbest = fy;
         }
@@ -188,7 +211,7 @@ class NodeOptimiser {
     if (owner.dim == Dim::Surface || owner.dim == Dim::Curve) {
       // Back onto the entity; kept only if that is still better than where the node was.
       const Vec3 y = project(x);
-      return keeps_order(y) && objective(n, y, len).better_than(objective(n, x0, len)) ? y : x0;
+      return allowed(y) && objective(n, y, len).better_than(objective(n, x0, len)) ? y : x0;
     }
     return x;
   }
@@ -198,6 +221,8 @@ class NodeOptimiser {
   const HexMesh& m_;
   const Csr& hexes_of_;
   const Csr& edge_nb_;
+  const std::vector<double>& edge_start_;
+  double min_edge_fraction_;
   const std::vector<std::vector<std::pair<Index, double>>>& curve_nb_;
   int rounds_;
   bool untangle_ = false;
@@ -226,7 +251,16 @@ SmoothReport smooth_mesh(const BRepQuery& query, HexMesh& mesh, const SmoothOpti
     curve_nb[static_cast<std::size_t>(a)].emplace_back(b, gap);
     curve_nb[static_cast<std::size_t>(b)].emplace_back(a, gap);
   }
-  NodeOptimiser opt(query, mesh, hexes_of, edge_nb, curve_nb, options.node_rounds);
+  std::vector<double> edge_start(edge_nb.items.size());
+  for (Index a = 0; a < edge_nb.rows(); ++a) {
+    const auto first = static_cast<std::size_t>(edge_nb.offsets[static_cast<std::size_t>(a)]);
+    const auto row = edge_nb.row(a);
+    for (std::size_t j = 0; j < row.size(); ++j)
+      edge_start[first + j] =
+          (mesh.nodes[static_cast<std::size_t>(a)] - mesh.nodes[static_cast<std::size_t>(row[j])]).norm();
+  }
+  NodeOptimiser opt(query, mesh, hexes_of, edge_nb, edge_start, options.min_edge_fraction, curve_nb,
+                    options.node_rounds);
   std::vector<double> sj(nh);
   std::vector<Vec3> saved_nodes;  // the nodes of the best state seen so far
   auto measure = [&] {

@@ -28,18 +28,23 @@ struct SmoothOptions {
   int max_kicks = 12;
   /// Pattern-search rounds per node and sweep (each halves the step when nothing improves).
   int node_rounds = 10;
+  /// A move may not make a hex edge at the node shorter than this fraction of its length before
+  /// smoothing (an edge already shorter may not shrink further). The scaled Jacobian of a hex
+  /// flattened into a pancake stays high, so without this the sheets' hexes can end up with edge
+  /// ratios of 1e3 and more. 0 switches it off.
+  double min_edge_fraction = 0.2;
   ProgressFn progress;
 };
 
 /// What `smooth_mesh` reached.
 struct SmoothReport {
-  double initial_min = 0.0;   ///< worst scaled Jacobian before
-  double final_min = 0.0;     ///< worst scaled Jacobian after
-  double final_mean = 0.0;    ///< mean scaled Jacobian after
-  int iterations = 0;         ///< sweeps run
-  int colours = 0;            ///< colours of the node colouring
-  bool reached = false;       ///< final_min >= min_quality
-  std::int64_t moves = 0;     ///< accepted node moves
+  double initial_min = 0.0;  ///< worst scaled Jacobian before
+  double final_min = 0.0;    ///< worst scaled Jacobian after
+  double final_mean = 0.0;   ///< mean scaled Jacobian after
+  int iterations = 0;        ///< sweeps run
+  int colours = 0;           ///< colours of the node colouring
+  bool reached = false;      ///< final_min >= min_quality
+  std::int64_t moves = 0;    ///< accepted node moves
 };
 
 /// Optimises the node positions of `mesh` (its topology from `query.brep()`, as for

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <tbb/global_control.h>
 
 #include <random>
@@ -99,6 +101,48 @@ TEST(Smooth, CurveNodesKeepTheirOrderAndPartOfTheirGap) {
     EXPECT_GE(d.norm(), 0.3 * before[i] - 1e-12) << "line " << i;
     EXPECT_GT(d.dot(dir[i]), 0.0) << "line " << i << " turned round";
   }
+}
+
+/// Per hex edge (a, b) with a < b, its length in `m`.
+std::map<std::pair<Index, Index>, double> hex_edge_lengths(const HexMesh& m) {
+  static constexpr int kEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
+                                        {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  std::map<std::pair<Index, Index>, double> out;
+  for (const auto& h : m.hexes)
+    for (const auto& e : kEdges) {
+      const Index a = h[static_cast<std::size_t>(e[0])], b = h[static_cast<std::size_t>(e[1])];
+      out[{std::min(a, b), std::max(a, b)}] =
+          (m.nodes[static_cast<std::size_t>(a)] - m.nodes[static_cast<std::size_t>(b)]).norm();
+    }
+  return out;
+}
+
+/// How many hex edges of `m` ended shorter than `fraction` of their length in `before`.
+int edges_shrunk_below(const HexMesh& m, const std::map<std::pair<Index, Index>, double>& before, double fraction) {
+  int n = 0;
+  for (const auto& [e, len] : hex_edge_lengths(m)) n += len < fraction * before.at(e) - 1e-12 ? 1 : 0;
+  return n;
+}
+
+TEST(Smooth, NoHexEdgeShrinksBelowItsFloor) {
+  // The scaled Jacobian does not see a hex flattened into a pancake; the edge floor does. On a
+  // scrambled box driven hard (a target out of reach), no edge ends below 20 % of its length
+  // before, while with the floor off some do.
+  const Vec3 lo(0, 0, 0), hi(1, 1, 1);
+  const BRep b = box_brep(lo, hi);
+  const BRepQuery q(b);
+  SmoothOptions o;
+  o.min_quality = 0.9;
+  o.max_kicks = 0;  // restarts move nodes to their neighbours' mean, outside the optimiser's rules
+  HexMesh m = scrambled_box(lo, hi, 0.3, 11);
+  const auto before = hex_edge_lengths(m);
+  smooth_mesh(q, m, o);
+  EXPECT_EQ(edges_shrunk_below(m, before, o.min_edge_fraction), 0);
+  HexMesh free = scrambled_box(lo, hi, 0.3, 11);
+  SmoothOptions off = o;
+  off.min_edge_fraction = 0.0;
+  smooth_mesh(q, free, off);
+  EXPECT_GT(edges_shrunk_below(free, before, o.min_edge_fraction), 0) << "the case no longer needs the floor";
 }
 
 }  // namespace
