@@ -32,6 +32,12 @@ int msh_volume_entities(const fs::path& msh) {
   return nv;
 }
 
+/// Runs `hexembed mesh MODEL ARGS -o MSH -q`; returns its exit code, its output in `out`.
+int run_mesh(const fs::path& model, const std::string& args, const fs::path& msh, std::string* out) {
+  const std::string exe = std::string(HEXEMBED_BINARY_DIR) + "/hexembed";
+  return hexembed::test::run_command(exe + " mesh " + model.string() + " " + args + " -o " + msh.string() + " -q", out);
+}
+
 TEST_P(AssemblyModel, PassesHexcheckAtTheDefaultResolution) {
   const auto [name, stage] = GetParam();
   const fs::path model = hexembed::test::shared_model(name);
@@ -40,11 +46,8 @@ TEST_P(AssemblyModel, PassesHexcheckAtTheDefaultResolution) {
   const fs::path dir =
       hexembed::test::temp_dir(std::string("assembly_") + fs::path(name).stem().string() + "_" + stage);
   const fs::path msh = dir / "m.msh";
-  const std::string exe = std::string(HEXEMBED_BINARY_DIR) + "/hexembed";
   std::string out;
-  const int rc = hexembed::test::run_command(
-      exe + " mesh " + model.string() + " --stage " + stage + " -o " + msh.string() + " -q", &out);
-  ASSERT_EQ(rc, 0) << out;
+  ASSERT_EQ(run_mesh(model, std::string("--stage ") + stage, msh, &out), 0) << out;
   // More than one block: the mesh is an assembly's, not one merged volume.
   EXPECT_GE(msh_volume_entities(msh), 2);
   const std::string thresholds = std::string(stage) == "final" ? "--min-sj 0.2" : "";
@@ -65,10 +68,6 @@ INSTANTIATE_TEST_SUITE_P(Assemblies, AssemblyModel,
                            return n;
                          });
 
-}  // namespace
-
-namespace {
-
 // The six nested cylinders of c2d_multi_volume_cylinders have interfaces whose quads fold on the
 // circles (a staircase along a curve). Without the two-sided curve sheet of pillow_curves those
 // quads keep a straight angle after projection: at a cell of 8 the final stage used to end with 44
@@ -79,11 +78,8 @@ TEST(AssemblyInterfaces, NestedCylindersFinalPassesWithTwoSidedCurveSheets) {
   if (!hexembed::test::have_python_oracles()) GTEST_SKIP() << "/usr/bin/python3 lacks gmsh/numpy/scipy for hexcheck.py";
   const fs::path dir = hexembed::test::temp_dir("assembly_cylinders_final");
   const fs::path msh = dir / "m.msh";
-  const std::string exe = std::string(HEXEMBED_BINARY_DIR) + "/hexembed";
   std::string out;
-  const int rc =
-      hexembed::test::run_command(exe + " mesh " + model.string() + " --cell-size 8 -o " + msh.string() + " -q", &out);
-  ASSERT_EQ(rc, 0) << out;
+  ASSERT_EQ(run_mesh(model, "--cell-size 8", msh, &out), 0) << out;
   EXPECT_EQ(msh_volume_entities(msh), 6);
   const int hc = hexembed::test::run_hexcheck(msh, model, "--min-sj 0.2", &out);
   EXPECT_EQ(hc, 0) << out;

@@ -192,6 +192,9 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
   for (Index s = 0; s < topo.num_surfaces(); ++s) {
     if (!folds[static_cast<std::size_t>(s)]) continue;
     const auto& sv = topo.surface_volumes[static_cast<std::size_t>(s)];
+    // An interface gets one layer made of both sides' hexes (key kNone): its quads are then inside
+    // the layer, and the sheet around it crosses the interface along the rim. A layer on one side
+    // would move the quads onto that side's copies and tear them from the other side's hexes.
     const bool interface = sv[0] != kNone && sv[1] != kNone && sv[0] != sv[1];
     std::map<Index, std::pair<std::vector<Index>, std::vector<Index>>> by_volume;  // volume -> hexes, tops
     for (Index q : quads_of[static_cast<std::size_t>(s)]) {
@@ -202,24 +205,12 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
         for (const auto& f : kHexFaces) {
           if (face_key({hex[static_cast<std::size_t>(f[0])], hex[static_cast<std::size_t>(f[1])],
                         hex[static_cast<std::size_t>(f[2])], hex[static_cast<std::size_t>(f[3])]}) == qk) {
-            auto& [hs, ts] = by_volume[mesh.hex_volume[static_cast<std::size_t>(h)]];
+            auto& [hs, ts] = by_volume[interface ? kNone : mesh.hex_volume[static_cast<std::size_t>(h)]];
             hs.push_back(h);
             ts.push_back(q);
           }
         }
       }
-    }
-    // An interface gets one layer made of both sides' hexes: its quads are then inside the layer,
-    // and the sheet around it crosses the interface along the rim (two-sided; moving the quads onto
-    // one side's copies would tear them from the other side's hexes).
-    if (interface) {
-      std::vector<Index> hs, ts;
-      for (auto& [v, ht] : by_volume) {
-        hs.insert(hs.end(), ht.first.begin(), ht.first.end());
-        ts.insert(ts.end(), ht.second.begin(), ht.second.end());
-      }
-      by_volume.clear();
-      by_volume[kNone] = {std::move(hs), std::move(ts)};
     }
     for (auto& [v, ht] : by_volume) {
       auto& [hs, ts] = ht;
@@ -335,9 +326,9 @@ PillowReport pillow_curves(HexMesh& mesh, const PillowOptions& options, Index* s
       const std::array<Index, 8> hex = hex_on_face(f, copy);
       mesh.hexes.push_back(hex);
       mesh.hex_volume.push_back(hv);
+      ++report.new_hexes;
       // Two-sided: the rim quad between the new hexes of both sides is written once, from the side
       // whose outward normal the surface's quads carry.
-      ++report.new_hexes;
       if (v == kNone && hv != first_side) continue;
       for (std::size_t k = 0; k < 4; ++k) {
         const Index a = f[k], b = f[(k + 1) % 4];

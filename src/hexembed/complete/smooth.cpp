@@ -172,12 +172,13 @@ class NodeOptimiser {
     // (or than it already is): the scaled Jacobian does not see a hex flattened into a pancake, and
     // without this the sheets' hexes get edge ratios of 1e3 and more.
     const auto first = static_cast<std::size_t>(edge_nb_.offsets[static_cast<std::size_t>(n)]);
+    std::vector<double> floor(nb.size());
+    for (std::size_t j = 0; j < nb.size(); ++j)
+      floor[j] = std::min(min_edge_fraction_ * edge_start_[first + j],
+                          (x0 - m_.nodes[static_cast<std::size_t>(nb[j])]).norm());
     auto keeps_edges = [&](const Vec3& y) {
-      for (std::size_t j = 0; j < nb.size(); ++j) {
-        const Vec3& xw = m_.nodes[static_cast<std::size_t>(nb[j])];
-        const double floor = std::min(min_edge_fraction_ * edge_start_[first + j], (x0 - xw).norm());
-        if ((y - xw).norm() < floor) return false;
-      }
+      for (std::size_t j = 0; j < nb.size(); ++j)
+        if ((y - m_.nodes[static_cast<std::size_t>(nb[j])]).norm() < floor[j]) return false;
       return true;
     };
     auto allowed = [&](const Vec3& y) { return keeps_order(y) && keeps_edges(y); };
