@@ -17,6 +17,7 @@
 #include "hexembed/grid/grid.hpp"
 #include "hexembed/io/write_mesh.hpp"
 #include "hexembed/mesh/from_embedding.hpp"
+#include "hexembed/quality/inverted_regions.hpp"
 #include "hexembed/quality/mesh_quality.hpp"
 #include "hexembed/verify/verify.hpp"
 
@@ -330,6 +331,19 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
       {"max_edge_ratio", quality.max_edge_ratio},
       {"inverted", quality.inverted},
       {"sj_histogram", {{"edges", quality.sj_histogram.edges}, {"counts", quality.sj_histogram.counts}}}};
+  // Where the hexes that stay inverted are, region by region (named by volume and B-Rep entity).
+  const std::vector<InvertedRegion> regions =
+      inverted ? inverted_regions(mesh, quality.scaled_jacobian) : std::vector<InvertedRegion>{};
+  {
+    std::vector<nlohmann::json> js;
+    for (const InvertedRegion& g : regions)
+      js.push_back({{"volume", g.volume},
+                    {"hexes", g.hexes},
+                    {"worst_scaled_jacobian", g.worst},
+                    {"centre", {g.centre.x(), g.centre.y(), g.centre.z()}},
+                    {"at", fmt::format("{} {}", dim_name(g.at.dim), g.at.id)}});
+    report.data()["inverted_regions"] = js;
+  }
   if (cr) {
     report.data()["completion"] = {
         {"pillow_hexes", cr->pillow.new_hexes},         {"max_vertex_move", cr->project.max_vertex_move},
@@ -354,6 +368,18 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
                            quality.inverted, quality.min_scaled_jacobian)
                    .c_str(),
                stderr);
+    constexpr std::size_t kShown = 8;
+    for (std::size_t i = 0; i < std::min(regions.size(), kShown); ++i) {
+      const InvertedRegion& g = regions[i];
+      std::fputs(fmt::format("hexembed: volume {}: {} inverted hex{} around ({:.4g}, {:.4g}, {:.4g}), at {} {} (worst "
+                             "scaled Jacobian {:.3f})\n",
+                             g.volume, g.hexes, g.hexes == 1 ? "" : "es", g.centre.x(), g.centre.y(), g.centre.z(),
+                             dim_name(g.at.dim), g.at.id, g.worst)
+                     .c_str(),
+                 stderr);
+    }
+    if (regions.size() > kShown)
+      std::fputs(fmt::format("hexembed: {} more regions in the report\n", regions.size() - kShown).c_str(), stderr);
     return 1;
   }
   if (failed) {

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job as a user runs it: mesh the bundled L-bracket (final stage, four formats), check it, and the properties a user relies
 # on: byte-identical output for any thread count, ASCII and binary MSH agree, the JSON report, and a
-# meshing failure (valence 7) exits 1 with a per-entity diagnostic and writes nothing.
+# meshing failure exits 1 with per-entity (valence 7) or per-region (inverted hexes) diagnostics and writes nothing.
 source "$(dirname "$0")/lib.sh"
 MODEL="$SRC/examples/lbracket.step"
 [ -f "$MODEL" ] || { echo "missing $MODEL"; exit 1; }
@@ -43,6 +43,18 @@ grep -q "warning: .* features smaller than the cell (1).*narrow gap, 0.6: --cell
 "$HEXEMBED" mesh "$SRC/examples/two_boxes.step" --cells 20 --stage base --placement 0 -o "$WORK/tb.msh" 2>"$WORK/errtb" \
   && ! grep -q "trying the grid" "$WORK/errtb" && "$HEXEMBED" check "$WORK/tb.msh" | grep -q '^PASS' \
   && pass || fail "two_boxes on placement 0: $(cat "$WORK/errtb")"
+
+# Hexes that stay inverted are reported region by region: the pyramid without boundary sheets keeps inverted
+# hexes around its apex (vertex 4, valence 4); the line names the volume and the vertex, the report's regions add
+# up to the count, and no mesh is written.
+"$HEXEMBED" mesh "$SRC/examples/pyramid4.step" --cells 10 --pillow none -o "$WORK/pn.msh" --report "$WORK/pn.json" 2>"$WORK/errpn"
+rc=$?
+[ $rc -eq 1 ] && pass || fail "pyramid4 without sheets exited $rc, expected 1: $(cat "$WORK/errpn")"
+grep -q "volume 0: [0-9]* inverted hexes around (.*), at vertex 4 (worst scaled Jacobian" "$WORK/errpn" \
+  && pass || fail "no per-region line for the apex: $(cat "$WORK/errpn")"
+/usr/bin/python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); g=r["inverted_regions"]; sys.exit(0 if g and sum(x["hexes"] for x in g) == r["quality"]["inverted"] else 1)' "$WORK/pn.json" \
+  && pass || fail "report's inverted_regions do not add up: $(head -c 400 "$WORK/pn.json")"
+[ ! -e "$WORK/pn.msh" ] && pass || fail "a failed mesh was written"
 
 # A vertex of valence 7 cannot be embedded: exit 1, the diagnostic names the vertex, no mesh written.
 PYR7="$SHARED/models/paper/pyramid7.step"

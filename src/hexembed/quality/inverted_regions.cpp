@@ -1,0 +1,108 @@
+#include "hexembed/quality/inverted_regions.hpp"
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+namespace hexembed {
+
+namespace {
+
+/// Union-find root with path halving.
+Index root(std::vector<Index>& parent, Index i) {
+  while (parent[static_cast<std::size_t>(i)] != i) {
+    parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+    i = parent[static_cast<std::size_t>(i)];
+  }
+  return i;
+}
+
+/// Rank of an owner's dimension for "the entity it sits at": vertices first.
+int rank(Dim d) {
+  switch (d) {
+    case Dim::Vertex:
+      return 0;
+    case Dim::Curve:
+      return 1;
+    case Dim::Surface:
+      return 2;
+    default:
+      return 3;
+  }
+}
+
+}  // namespace
+
+std::vector<InvertedRegion> inverted_regions(const HexMesh& mesh, const std::vector<double>& scaled_jacobian) {
+  if (scaled_jacobian.size() != mesh.hexes.size())
+    throw std::invalid_argument("inverted_regions: " + std::to_string(scaled_jacobian.size()) +
+                                " scaled Jacobians for " + std::to_string(mesh.hexes.size()) + " hexes");
+  // Step 1: the inverted hexes, joined when they share a node.
+  std::vector<Index> bad;
+  for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
+    if (scaled_jacobian[h] <= 0.0) bad.push_back(static_cast<Index>(h));
+  std::vector<Index> parent(bad.size());
+  std::iota(parent.begin(), parent.end(), Index{0});
+  std::unordered_map<Index, Index> first_at;  // node -> first inverted hex (position in `bad`) using it
+  for (std::size_t i = 0; i < bad.size(); ++i)
+    for (Index n : mesh.hexes[static_cast<std::size_t>(bad[i])]) {
+      auto [it, fresh] = first_at.emplace(n, static_cast<Index>(i));
+      if (!fresh) parent[static_cast<std::size_t>(root(parent, static_cast<Index>(i)))] = root(parent, it->second);
+    }
+
+  // Step 2: per region its hexes (in index order), then its figures.
+  std::map<Index, std::vector<Index>> members;  // root -> hexes
+  for (std::size_t i = 0; i < bad.size(); ++i) members[root(parent, static_cast<Index>(i))].push_back(bad[i]);
+  std::vector<InvertedRegion> out;
+  std::vector<Index> first;  // per region its smallest hex, for the order of equal sizes
+  for (const auto& [r, hexes] : members) {
+    InvertedRegion reg;
+    reg.hexes = static_cast<std::int64_t>(hexes.size());
+    reg.worst = 1.0;
+    std::map<Index, int> volumes;
+    std::map<std::pair<int, Index>, int> owners;  // (rank, id) -> node count
+    for (Index h : hexes) {
+      reg.worst = std::min(reg.worst, scaled_jacobian[static_cast<std::size_t>(h)]);
+      ++volumes[mesh.hex_volume[static_cast<std::size_t>(h)]];
+      Vec3 c = Vec3::Zero();
+      for (Index n : mesh.hexes[static_cast<std::size_t>(h)]) {
+        c += mesh.nodes[static_cast<std::size_t>(n)];
+        const EntityRef o = mesh.node_owner[static_cast<std::size_t>(n)];
+        if (rank(o.dim) < 3) ++owners[{rank(o.dim), o.id}];
+      }
+      reg.centre += c / 8.0;
+    }
+    reg.centre /= static_cast<double>(hexes.size());
+    reg.volume = std::max_element(volumes.begin(), volumes.end(), [](const auto& a, const auto& b) {
+                   return a.second < b.second;  // the first of the largest: the smallest id on a tie
+                 })->first;
+    reg.at = EntityRef{Dim::Volume, reg.volume};
+    if (!owners.empty()) {
+      const int lowest = owners.begin()->first.first;
+      int best = -1;
+      for (const auto& [key, count] : owners)
+        if (key.first == lowest && count > best) {
+          best = count;
+          reg.at = EntityRef{lowest == 0 ? Dim::Vertex : lowest == 1 ? Dim::Curve : Dim::Surface, key.second};
+        }
+    }
+    out.push_back(reg);
+    first.push_back(hexes.front());
+  }
+
+  // Step 3: largest first, then by smallest hex.
+  std::vector<std::size_t> order(out.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return out[a].hexes != out[b].hexes ? out[a].hexes > out[b].hexes : first[a] < first[b];
+  });
+  std::vector<InvertedRegion> sorted;
+  sorted.reserve(order.size());
+  for (std::size_t i : order) sorted.push_back(out[i]);
+  return sorted;
+}
+
+}  // namespace hexembed
