@@ -32,7 +32,7 @@ struct SmoothOptions {
   /// smoothing (an edge already shorter may not shrink further). The scaled Jacobian of a hex
   /// flattened into a pancake stays high, so without this the sheets' hexes can end up with edge
   /// ratios of 1e3 and more. 0 switches it off.
-  double min_edge_fraction = 0.2;
+  double min_edge_fraction = 0.1;
   ProgressFn progress;
 };
 

@@ -126,7 +126,7 @@ int edges_shrunk_below(const HexMesh& m, const std::map<std::pair<Index, Index>,
 
 TEST(Smooth, NoHexEdgeShrinksBelowItsFloor) {
   // The scaled Jacobian does not see a hex flattened into a pancake; the edge floor does. On a
-  // scrambled box driven hard (a target out of reach), no edge ends below 20 % of its length
+  // scrambled box driven hard (a target out of reach), no edge ends below 10 % of its length
   // before, while with the floor off some do.
   const Vec3 lo(0, 0, 0), hi(1, 1, 1);
   const BRep b = box_brep(lo, hi);
