@@ -1,5 +1,6 @@
 #include "hexembed/cad/feature_split.hpp"
 
+#include "hexembed/core/disjoint_sets.hpp"
 #include "hexembed/core/errors.hpp"
 
 #include <algorithm>
@@ -14,28 +15,6 @@ namespace {
 
 Index he_from(const std::vector<Triangle>& tris, Index h) { return tris[h / 3][h % 3]; }
 Index he_to(const std::vector<Triangle>& tris, Index h) { return tris[h / 3][(h % 3 + 1) % 3]; }
-
-/// Union-find with path halving; the smaller root wins (deterministic).
-struct DisjointSets {
-  std::vector<Index> parent;
-  explicit DisjointSets(std::size_t n) : parent(n) {
-    for (std::size_t i = 0; i < n; ++i) parent[i] = static_cast<Index>(i);
-  }
-  Index find(Index x) {
-    while (parent[x] != x) {
-      parent[x] = parent[parent[x]];
-      x = parent[x];
-    }
-    return x;
-  }
-  void unite(Index a, Index b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (a < b) std::swap(a, b);
-    parent[a] = b;
-  }
-};
 
 /// Compressed rows: for each key in [0, n), the values given to it, in the order given.
 struct Csr {
@@ -105,7 +84,7 @@ std::vector<Index> nonmanifold_points(const std::vector<Triangle>& triangles, co
     const Index t = h / 3, k = h % 3, u = m / 3, j = m % 3;
     const Index a = triangles[t][k];
     const Index ca = 3 * t + k, cb = 3 * t + (k + 1) % 3;  // corners of a and b in t
-    const bool same = triangles[u][j] == a;                 // m runs a -> b too
+    const bool same = triangles[u][j] == a;                // m runs a -> b too
     const Index ua = same ? 3 * u + j : 3 * u + (j + 1) % 3;
     const Index ub = same ? 3 * u + (j + 1) % 3 : 3 * u + j;
     sets.unite(ca, ua);
@@ -153,8 +132,9 @@ FeatureSplit split_by_features(const std::vector<Vec3>& points, const std::vecto
     const Vec3& a = points[triangles[t][0]];
     const Vec3 n = (points[triangles[t][1]] - a).cross(points[triangles[t][2]] - a);
     const double len = n.norm();
-    const double scale = std::max({(points[triangles[t][1]] - a).squaredNorm(), (points[triangles[t][2]] - a).squaredNorm(),
-                                   (points[triangles[t][2]] - points[triangles[t][1]]).squaredNorm()});
+    const double scale =
+        std::max({(points[triangles[t][1]] - a).squaredNorm(), (points[triangles[t][2]] - a).squaredNorm(),
+                  (points[triangles[t][2]] - points[triangles[t][1]]).squaredNorm()});
     normal[t] = len > 1e-14 * scale && len > 0.0 ? Vec3(n / len) : Vec3::Zero();
   }
 

@@ -1,5 +1,7 @@
 #include "hexembed/quality/inverted_regions.hpp"
 
+#include "hexembed/core/disjoint_sets.hpp"
+
 #include <algorithm>
 #include <map>
 #include <numeric>
@@ -9,33 +11,6 @@
 
 namespace hexembed {
 
-namespace {
-
-/// Union-find root with path halving.
-Index root(std::vector<Index>& parent, Index i) {
-  while (parent[static_cast<std::size_t>(i)] != i) {
-    parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
-    i = parent[static_cast<std::size_t>(i)];
-  }
-  return i;
-}
-
-/// Rank of an owner's dimension for "the entity it sits at": vertices first.
-int rank(Dim d) {
-  switch (d) {
-    case Dim::Vertex:
-      return 0;
-    case Dim::Curve:
-      return 1;
-    case Dim::Surface:
-      return 2;
-    default:
-      return 3;
-  }
-}
-
-}  // namespace
-
 std::vector<InvertedRegion> inverted_regions(const HexMesh& mesh, const std::vector<double>& scaled_jacobian) {
   if (scaled_jacobian.size() != mesh.hexes.size())
     throw std::invalid_argument("inverted_regions: " + std::to_string(scaled_jacobian.size()) +
@@ -44,18 +19,17 @@ std::vector<InvertedRegion> inverted_regions(const HexMesh& mesh, const std::vec
   std::vector<Index> bad;
   for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
     if (scaled_jacobian[h] <= 0.0) bad.push_back(static_cast<Index>(h));
-  std::vector<Index> parent(bad.size());
-  std::iota(parent.begin(), parent.end(), Index{0});
+  DisjointSets sets(bad.size());
   std::unordered_map<Index, Index> first_at;  // node -> first inverted hex (position in `bad`) using it
   for (std::size_t i = 0; i < bad.size(); ++i)
     for (Index n : mesh.hexes[static_cast<std::size_t>(bad[i])]) {
       auto [it, fresh] = first_at.emplace(n, static_cast<Index>(i));
-      if (!fresh) parent[static_cast<std::size_t>(root(parent, static_cast<Index>(i)))] = root(parent, it->second);
+      if (!fresh) sets.unite(static_cast<Index>(i), it->second);
     }
 
   // Step 2: per region its hexes (in index order), then its figures.
   std::map<Index, std::vector<Index>> members;  // root -> hexes
-  for (std::size_t i = 0; i < bad.size(); ++i) members[root(parent, static_cast<Index>(i))].push_back(bad[i]);
+  for (std::size_t i = 0; i < bad.size(); ++i) members[sets.find(static_cast<Index>(i))].push_back(bad[i]);
   std::vector<InvertedRegion> out;
   std::vector<Index> first;  // per region its smallest hex, for the order of equal sizes
   for (const auto& [r, hexes] : members) {
@@ -63,7 +37,7 @@ std::vector<InvertedRegion> inverted_regions(const HexMesh& mesh, const std::vec
     reg.hexes = static_cast<std::int64_t>(hexes.size());
     reg.worst = 1.0;
     std::map<Index, int> volumes;
-    std::map<std::pair<int, Index>, int> owners;  // (rank, id) -> node count
+    std::map<std::pair<Dim, Index>, int> owners;  // B-Rep owner (vertices first) -> node count
     for (Index h : hexes) {
       reg.worst = std::min(reg.worst, scaled_jacobian[static_cast<std::size_t>(h)]);
       ++volumes[mesh.hex_volume[static_cast<std::size_t>(h)]];
@@ -71,7 +45,7 @@ std::vector<InvertedRegion> inverted_regions(const HexMesh& mesh, const std::vec
       for (Index n : mesh.hexes[static_cast<std::size_t>(h)]) {
         c += mesh.nodes[static_cast<std::size_t>(n)];
         const EntityRef o = mesh.node_owner[static_cast<std::size_t>(n)];
-        if (rank(o.dim) < 3) ++owners[{rank(o.dim), o.id}];
+        if (o.dim == Dim::Vertex || o.dim == Dim::Curve || o.dim == Dim::Surface) ++owners[{o.dim, o.id}];
       }
       reg.centre += c / 8.0;
     }
@@ -81,12 +55,12 @@ std::vector<InvertedRegion> inverted_regions(const HexMesh& mesh, const std::vec
                  })->first;
     reg.at = EntityRef{Dim::Volume, reg.volume};
     if (!owners.empty()) {
-      const int lowest = owners.begin()->first.first;
+      const Dim lowest = owners.begin()->first.first;  // Dim's order: vertex, curve, surface
       int best = -1;
       for (const auto& [key, count] : owners)
         if (key.first == lowest && count > best) {
           best = count;
-          reg.at = EntityRef{lowest == 0 ? Dim::Vertex : lowest == 1 ? Dim::Curve : Dim::Surface, key.second};
+          reg.at = EntityRef{lowest, key.second};
         }
     }
     out.push_back(reg);

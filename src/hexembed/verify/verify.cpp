@@ -3,6 +3,7 @@
 // the mesh's own topology and, for the B-Rep checks, the B-Rep and its query structure.
 #include "hexembed/verify/verify.hpp"
 
+#include "hexembed/core/disjoint_sets.hpp"
 #include "hexembed/quality/metrics.hpp"
 
 #include <fmt/format.h>
@@ -35,28 +36,6 @@ QuadKey quad_key(Index a, Index b, Index c, Index d) {
   std::sort(k.begin(), k.end());
   return k;
 }
-
-/// Union-find over 0..n-1.
-class UnionFind {
- public:
-  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), Index{0}); }
-  Index find(Index x) {
-    while (parent_[static_cast<std::size_t>(x)] != x) {
-      const Index p = parent_[static_cast<std::size_t>(parent_[static_cast<std::size_t>(x)])];
-      parent_[static_cast<std::size_t>(x)] = p;
-      x = p;
-    }
-    return x;
-  }
-  void unite(Index a, Index b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-  }
-
- private:
-  std::vector<Index> parent_;
-};
 
 /// Number of distinct values.
 template <class T>
@@ -277,7 +256,7 @@ class MeshChecker {
     if (over_two) fail("{} quad faces shared by more than two hexahedra", over_two);
 
     // 3b: hexes joined across faces within one volume; the rest of the faces bound the volume.
-    UnionFind hex_sets(nh);
+    DisjointSets hex_sets(nh);
     for (std::size_t r = 0; r < nrows; ++r) {
       const Index p = partner[r];
       const auto h = static_cast<Index>(r / 6);
@@ -327,7 +306,7 @@ class MeshChecker {
       }
     }
     std::sort(arcs.begin(), arcs.end());
-    UnionFind corners(4 * nb);
+    DisjointSets corners(4 * nb);
     for (std::size_t i = 0; i < arcs.size();) {
       std::size_t j = i + 1;
       while (j < arcs.size() && arcs[j].same_key(arcs[i])) ++j;
@@ -481,7 +460,7 @@ class MeshChecker {
         }
       }
       std::sort(eq.begin(), eq.end());
-      UnionFind patch(qs.size());
+      DisjointSets patch(qs.size());
       std::vector<std::uint64_t> edges, rim;
       std::size_t nonmanifold = 0;
       for (std::size_t i = 0; i < eq.size();) {
@@ -575,7 +554,7 @@ class MeshChecker {
         if (j - i > 2) ++branch;
         i = j;
       }
-      UnionFind pieces_uf(adj_nodes.size());
+      DisjointSets pieces_uf(adj_nodes.size());
       auto local = [&](Index n) {
         return static_cast<Index>(std::lower_bound(adj_nodes.begin(), adj_nodes.end(), n) - adj_nodes.begin());
       };
