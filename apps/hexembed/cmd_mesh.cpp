@@ -345,11 +345,17 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     report.data()["inverted_regions"] = js;
   }
   if (cr) {
-    report.data()["completion"] = {
-        {"pillow_hexes", cr->pillow.new_hexes},         {"max_vertex_move", cr->project.max_vertex_move},
-        {"max_curve_move", cr->project.max_curve_move}, {"max_surface_move", cr->project.max_surface_move},
-        {"smoothing_sweeps", cr->smooth.iterations},    {"initial_min_scaled_jacobian", cr->smooth.initial_min},
-        {"reached_min_quality", cr->smooth.reached},    {"notes", cr->project.notes}};
+    report.data()["completion"] = {{"pillow_hexes", cr->pillow.new_hexes},
+                                   {"max_vertex_move", cr->project.max_vertex_move},
+                                   {"max_curve_move", cr->project.max_curve_move},
+                                   {"max_surface_move", cr->project.max_surface_move},
+                                   {"smoothing_sweeps", cr->smooth.iterations},
+                                   {"initial_min_scaled_jacobian", cr->smooth.initial_min},
+                                   {"reached_min_quality", cr->smooth.reached},
+                                   {"notes", cr->project.notes},
+                                   {"guarded_relaxation", cr->guarded}};
+    if (!std::isnan(cr->first_attempt_min))
+      report.data()["completion"]["first_attempt_min_scaled_jacobian"] = cr->first_attempt_min;
   }
   if (!cmd.report.empty()) report.write(cmd.report);
 
@@ -398,6 +404,10 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
                             "{:.3f} ({} the target {})",
                             cr->pillow.new_hexes, cr->smooth.iterations, cr->smooth.initial_min,
                             quality.min_scaled_jacobian, cr->smooth.reached ? "reached" : "below", cmd.min_quality));
+    if (!std::isnan(cr->first_attempt_min))
+      say(common, fmt::format("hexembed: note: hexes stayed inverted (worst {:.3f}); completed again with the guarded "
+                              "interior relaxation, {}",
+                              cr->first_attempt_min, cr->guarded ? "which is kept" : "which did no better"));
     for (const auto& n : cr->project.notes) say(common, "hexembed: note: " + n);
   }
   if (!small.empty()) {

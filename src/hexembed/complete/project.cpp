@@ -3,6 +3,7 @@
 #include "hexembed/brep/finalize.hpp"
 #include "hexembed/complete/adjacency.hpp"
 #include "hexembed/core/errors.hpp"
+#include "hexembed/quality/metrics.hpp"
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -179,20 +180,94 @@ ProjectReport project_boundary(const BRepQuery& query, HexMesh& mesh, const Proj
   }
   report_progress(options.progress, "project", 0.7);
 
-  // Step 4: interior nodes relaxed (Jacobi rounds of the Laplacian over hex edges).
+  // Step 4: interior nodes relaxed (Jacobi rounds of the Laplacian over hex edges). Guarded (an
+  // option): no round may leave a hex below the floor or, where lower, below the worst scaled
+  // Jacobian before the round of the hexes sharing a node with it.
   std::vector<Index> inner;
   for (std::size_t n = 0; n < nn; ++n)
     if (mesh.node_owner[n].dim == Dim::Volume) inner.push_back(static_cast<Index>(n));
   const Csr edge_nb = node_edge_neighbours(mesh);
+  const bool guard = options.guard_volume_relax;
+  const Csr hexes_at = guard ? node_hexes(mesh) : Csr{};
+  std::vector<double> hex_sj(guard ? mesh.hexes.size() : 0);
+  // The scaled Jacobian of hex h with node n at `at` (the others where they are; n = kNone: none moved).
+  auto sj_with = [&](std::size_t h, Index n, const Vec3& at) {
+    std::array<Vec3, 8> p;
+    const auto& hx = mesh.hexes[h];
+    for (std::size_t k = 0; k < 8; ++k) p[k] = hx[k] == n ? at : mesh.nodes[static_cast<std::size_t>(hx[k])];
+    return hex_scaled_jacobian(p);
+  };
+  // What hex h may fall to in a round: the floor, or lower where a hex sharing a node with it is
+  // already lower (a move that improves an inverted hex may cost its neighbours as much).
+  std::vector<double> node_low(guard ? nn : 0), hex_low(guard ? mesh.hexes.size() : 0);
+  auto allowed = [&](std::size_t h, double sj) { return sj >= hex_low[h]; };
   std::vector<Vec3> inner_next(inner.size());
+  std::vector<Vec3> old_pos;
   for (int it = 0; it < options.volume_relax_iterations; ++it) {
+    // 4a: the scaled Jacobians before the round.
+    if (guard) {
+      tbb::parallel_for(std::size_t{0}, hex_sj.size(),
+                        [&](std::size_t h) { hex_sj[h] = sj_with(h, kNone, Vec3::Zero()); });
+      tbb::parallel_for(std::size_t{0}, nn, [&](std::size_t n) {
+        double low = options.guard_floor;
+        for (Index h : hexes_at.row(static_cast<Index>(n))) low = std::min(low, hex_sj[static_cast<std::size_t>(h)]);
+        node_low[n] = low;
+      });
+      tbb::parallel_for(std::size_t{0}, hex_low.size(), [&](std::size_t h) {
+        double low = options.guard_floor;
+        for (Index k : mesh.hexes[h]) low = std::min(low, node_low[static_cast<std::size_t>(k)]);
+        hex_low[h] = low;
+      });
+    }
+    // 4b: each node's move to the mean of its neighbours, kept (when guarded) if no hex at it,
+    // with the others where they are, falls below what is allowed.
     tbb::parallel_for(std::size_t{0}, inner.size(), [&](std::size_t i) {
-      const auto row = edge_nb.row(inner[i]);
+      const Index n = inner[i];
+      const auto row = edge_nb.row(n);
+      inner_next[i] = mesh.nodes[static_cast<std::size_t>(n)];
+      if (row.empty()) return;
       Vec3 mean = Vec3::Zero();
       for (Index m : row) mean += mesh.nodes[static_cast<std::size_t>(m)];
-      inner_next[i] = row.empty() ? mesh.nodes[static_cast<std::size_t>(inner[i])] : Vec3(mean / static_cast<double>(row.size()));
+      mean /= static_cast<double>(row.size());
+      if (guard)
+        for (Index h : hexes_at.row(n))
+          if (!allowed(static_cast<std::size_t>(h), sj_with(static_cast<std::size_t>(h), n, mean))) return;
+      inner_next[i] = mean;
     });
+    if (guard) {
+      old_pos.resize(inner.size());
+      for (std::size_t i = 0; i < inner.size(); ++i) old_pos[i] = mesh.nodes[static_cast<std::size_t>(inner[i])];
+    }
     for (std::size_t i = 0; i < inner.size(); ++i) mesh.nodes[static_cast<std::size_t>(inner[i])] = inner_next[i];
+    if (!guard) continue;
+    // 4c: moves of neighbours together can still break a hex: put its moved nodes back, in hex id
+    // order, pass by pass over the hexes at nodes put back, until every hex is allowed.
+    std::vector<Index> check;
+    for (std::size_t i = 0; i < inner.size(); ++i)
+      if (!(inner_next[i] == old_pos[i]))
+        for (Index h : hexes_at.row(inner[i])) check.push_back(h);
+    while (!check.empty()) {
+      std::sort(check.begin(), check.end());
+      check.erase(std::unique(check.begin(), check.end()), check.end());
+      std::vector<char> bad(check.size(), 0);
+      tbb::parallel_for(std::size_t{0}, check.size(), [&](std::size_t j) {
+        const auto h = static_cast<std::size_t>(check[j]);
+        bad[j] = allowed(h, sj_with(h, kNone, Vec3::Zero())) ? 0 : 1;
+      });
+      std::vector<Index> next_check;
+      for (std::size_t j = 0; j < check.size(); ++j) {
+        if (!bad[j]) continue;
+        for (Index k : mesh.hexes[static_cast<std::size_t>(check[j])]) {
+          if (mesh.node_owner[static_cast<std::size_t>(k)].dim != Dim::Volume) continue;
+          const auto pos = std::lower_bound(inner.begin(), inner.end(), k);
+          const auto i = static_cast<std::size_t>(pos - inner.begin());
+          if (mesh.nodes[static_cast<std::size_t>(k)] == old_pos[i]) continue;
+          mesh.nodes[static_cast<std::size_t>(k)] = old_pos[i];
+          for (Index g : hexes_at.row(k)) next_check.push_back(g);
+        }
+      }
+      check = std::move(next_check);
+    }
   }
   report_progress(options.progress, "project", 1.0);
   return report;

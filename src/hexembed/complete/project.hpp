@@ -19,6 +19,16 @@ struct ProjectOptions {
   int surface_relax_iterations = 30;
   /// Jacobi rounds of Laplacian relaxation (mean of the hex-edge neighbours) for interior nodes.
   int volume_relax_iterations = 20;
+  /// Guarded interior relaxation: in each round a node takes the mean of its neighbours only when
+  /// no hex at it then falls below its allowance, and moves of neighbours that together still
+  /// break a hex are put back. A hex's allowance is `guard_floor`, or lower where a hex sharing a
+  /// node with it is lower already before the round. So the worst scaled Jacobian never falls below
+  /// min(its value before, floor): with a floor of 0 the relaxation inverts nothing that was valid
+  /// next to valid hexes. At a re-entrant curve the plain Laplacian pulls the nodes next to the
+  /// curve into the notch, out of the volume. Off by default: `complete_mesh` turns it on for its
+  /// second attempt (see CompleteOptions).
+  bool guard_volume_relax = false;
+  double guard_floor = 0.0;  ///< scaled Jacobian, in [-1, 1]
   ProgressFn progress;
 };
 

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace hexembed {
 namespace {
 
@@ -46,6 +48,31 @@ TEST(Complete, WithoutSheetsTheBoundaryHexesStay) {
   const CompleteReport r = complete_mesh(q, m, o);
   EXPECT_EQ(m.num_hexes(), hexes);
   EXPECT_EQ(r.pillow.new_hexes, 0);
+}
+
+// A completion that leaves hexes inverted runs again with the guarded interior relaxation and
+// keeps the better attempt; with the retry off, the first attempt is what the mesh holds.
+TEST(Complete, HexesLeftInvertedGetASecondAttemptWithTheGuardedRelaxation) {
+  const BRep b = generate_model("pyramid4");
+  const BRepQuery q(b);
+  const HexMesh base = test::base_mesh(b, 10);
+  CompleteOptions o;
+  o.pillow = PillowMode::None;  // the apex hexes stay inverted without sheets
+  o.retry_guarded = false;
+  HexMesh first = base;
+  const CompleteReport r1 = complete_mesh(q, first, o);
+  ASSERT_LE(r1.smooth.final_min, 0.0) << "the first attempt must leave hexes inverted for this test";
+  EXPECT_TRUE(std::isnan(r1.first_attempt_min));
+  EXPECT_FALSE(r1.guarded);
+  o.retry_guarded = true;
+  HexMesh second = base;
+  const CompleteReport r2 = complete_mesh(q, second, o);
+  EXPECT_DOUBLE_EQ(r2.first_attempt_min, r1.smooth.final_min) << "the first attempt is the same";
+  EXPECT_GE(r2.smooth.final_min, r1.smooth.final_min);
+  EXPECT_NEAR(measure_quality(second).min_scaled_jacobian, r2.smooth.final_min, 1e-12);
+  if (!r2.guarded) {
+    for (std::size_t n = 0; n < first.nodes.size(); ++n) EXPECT_EQ(second.nodes[n], first.nodes[n]);
+  }
 }
 
 }  // namespace

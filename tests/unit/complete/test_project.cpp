@@ -2,6 +2,9 @@
 // their curves at equal arc-length steps, surface nodes on their surfaces.
 #include "hexembed/complete/project.hpp"
 
+#include "hexembed/complete/pillow.hpp"
+#include "hexembed/quality/metrics.hpp"
+
 #include "hexembed/brep/finalize.hpp"
 #include "hexembed/brep/primitives.hpp"
 #include "hexembed/core/errors.hpp"
@@ -68,6 +71,64 @@ TEST(Project, MeshOfAnotherBRepIsRefused) {
   const BRepQuery q(b);
   HexMesh m = structured_lattice_mesh({std::vector<double>{0, 1, 2}, {0, 1}, {0, 1}}, {0, 1}, {1, 1, 1});
   EXPECT_THROW(project_boundary(q, m), InvalidInput);
+}
+
+// The guarded interior relaxation (Step 4 with guard_volume_relax): in one round no hex falls
+// below min(floor, the worst scaled Jacobian before the round among the hexes sharing a node with
+// it); over all rounds the worst never falls below min(worst before, floor). The sheeted L-bracket
+// has a re-entrant edge, where the plain Laplacian pulls the nodes next to the curve into the notch.
+TEST(Project, GuardedRelaxationKeepsEveryHexWithinItsAllowance) {
+  const BRep b = generate_model("lbracket");
+  const BRepQuery q(b);
+  HexMesh sheeted = test::base_mesh(b, 12);
+  pillow_surfaces(sheeted);
+  pillow_curves(sheeted);
+  auto sj_of = [](const HexMesh& m) {
+    std::vector<double> sj(m.hexes.size());
+    for (std::size_t h = 0; h < m.hexes.size(); ++h) {
+      std::array<Vec3, 8> p;
+      for (std::size_t k = 0; k < 8; ++k) p[k] = m.nodes[static_cast<std::size_t>(m.hexes[h][k])];
+      sj[h] = hex_scaled_jacobian(p);
+    }
+    return sj;
+  };
+  auto project = [&](int iterations, bool guard, double floor) {
+    HexMesh m = sheeted;
+    ProjectOptions o;
+    o.volume_relax_iterations = iterations;
+    o.guard_volume_relax = guard;
+    o.guard_floor = floor;
+    project_boundary(q, m, o);
+    return m;
+  };
+  const HexMesh projected = project(0, false, 0.0);  // projected, not relaxed
+  const std::vector<double> before = sj_of(projected);
+  const double worst_before = *std::min_element(before.begin(), before.end());
+  // Per hex, the worst before among the hexes sharing a node with it.
+  std::vector<double> node_low(projected.nodes.size(), 1.0), near_low(before.size(), 1.0);
+  for (std::size_t h = 0; h < before.size(); ++h)
+    for (Index k : projected.hexes[h])
+      node_low[static_cast<std::size_t>(k)] = std::min(node_low[static_cast<std::size_t>(k)], before[h]);
+  for (std::size_t h = 0; h < before.size(); ++h)
+    for (Index k : projected.hexes[h]) near_low[h] = std::min(near_low[h], node_low[static_cast<std::size_t>(k)]);
+  // The plain relaxation takes hexes below that: what the guard is for.
+  {
+    const std::vector<double> plain = sj_of(project(20, false, 0.0));
+    int worse = 0;
+    for (std::size_t h = 0; h < before.size(); ++h) worse += plain[h] < std::min(near_low[h], 0.0) - 1e-12 ? 1 : 0;
+    EXPECT_GT(worse, 0);
+  }
+  for (double floor : {0.0, 0.2}) {
+    const std::vector<double> one = sj_of(project(1, true, floor));
+    for (std::size_t h = 0; h < before.size(); ++h)
+      EXPECT_GE(one[h], std::min(near_low[h], floor) - 1e-12) << "hex " << h << " at floor " << floor;
+    const HexMesh m = project(20, true, floor);
+    const std::vector<double> after = sj_of(m);
+    EXPECT_GE(*std::min_element(after.begin(), after.end()), std::min(worst_before, floor) - 1e-12);
+    int moved = 0;
+    for (std::size_t n = 0; n < m.nodes.size(); ++n) moved += m.nodes[n] != projected.nodes[n] ? 1 : 0;
+    EXPECT_GT(moved, 0) << "the guarded relaxation still moves nodes";
+  }
 }
 
 }  // namespace
