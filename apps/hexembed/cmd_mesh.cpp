@@ -369,9 +369,14 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
                stderr);
   }
   if (inverted) {
+    const bool retried = cr && !std::isnan(cr->first_attempt_min);
     std::fputs(fmt::format("hexembed: meshing failed: {} hexes remain inverted after smoothing (worst scaled Jacobian "
-                           "{:.3f}); a finer --cell-size usually helps\n",
-                           quality.inverted, quality.min_scaled_jacobian)
+                           "{:.3f}{}); a finer --cell-size usually helps\n",
+                           quality.inverted, quality.min_scaled_jacobian,
+                           retried ? fmt::format(", after a second attempt with the guarded relaxation; the first "
+                                                 "ended at {:.3f}",
+                                                 cr->first_attempt_min)
+                                   : std::string())
                    .c_str(),
                stderr);
     constexpr std::size_t kShown = 8;

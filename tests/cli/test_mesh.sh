@@ -55,6 +55,11 @@ grep -q "volume 0: [0-9]* inverted hexes around (.*), at vertex 4 (worst scaled 
 /usr/bin/python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); g=r["inverted_regions"]; sys.exit(0 if g and sum(x["hexes"] for x in g) == r["quality"]["inverted"] else 1)' "$WORK/pn.json" \
   && pass || fail "report's inverted_regions do not add up: $(head -c 400 "$WORK/pn.json")"
 [ ! -e "$WORK/pn.msh" ] && pass || fail "a failed mesh was written"
+# The second completion attempt (guarded relaxation) ran, is said, and the report has both attempts' worst values.
+grep -q "after a second attempt with the guarded relaxation; the first ended at" "$WORK/errpn" \
+  && pass || fail "the failure does not say that a second attempt was made: $(cat "$WORK/errpn")"
+/usr/bin/python3 -c 'import json,sys; c=json.load(open(sys.argv[1]))["completion"]; sys.exit(0 if "first_attempt_min_scaled_jacobian" in c and isinstance(c["guarded_relaxation"], bool) else 1)' "$WORK/pn.json" \
+  && pass || fail "the report lacks the first attempt: $(head -c 400 "$WORK/pn.json")"
 
 # A vertex of valence 7 cannot be embedded: exit 1, the diagnostic names the vertex, no mesh written.
 PYR7="$SHARED/models/paper/pyramid7.step"
