@@ -1,6 +1,7 @@
 #include "hexembed/complete/complete.hpp"
 
 #include <optional>
+#include <vector>
 
 namespace hexembed {
 
@@ -15,9 +16,10 @@ CompleteReport complete_mesh(const BRepQuery& query, HexMesh& mesh, const Comple
     report.pillow.new_nodes += pc.new_nodes;
     report.pillow.new_hexes += pc.new_hexes;
   }
-  // The sheeted mesh, kept for a second attempt.
-  std::optional<HexMesh> sheeted;
-  if (options.retry_guarded && !options.project.guard_volume_relax) sheeted = mesh;
+  // The sheeted mesh's node positions, kept for a second attempt (projection and smoothing move
+  // nodes only; the topology stays).
+  std::optional<std::vector<Vec3>> sheeted;
+  if (options.retry_guarded && !options.project.guard_volume_relax) sheeted = mesh.nodes;
   // Step 2: owned nodes onto their geometry, interior relaxed.
   report.project = project_boundary(query, mesh, with_progress(options.project, options.progress));
   // Step 3: untangle and raise the worst scaled Jacobian.
@@ -27,15 +29,17 @@ CompleteReport complete_mesh(const BRepQuery& query, HexMesh& mesh, const Comple
   if (sheeted && report.smooth.final_min <= 0.0) {
     ProjectOptions guarded = options.project;
     guarded.guard_volume_relax = true;
-    HexMesh second = std::move(*sheeted);
-    const ProjectReport pr = project_boundary(query, second, with_progress(guarded, options.progress));
-    const SmoothReport sr = smooth_mesh(query, second, with_progress(options.smooth, options.progress));
+    std::vector<Vec3> first = std::move(mesh.nodes);
+    mesh.nodes = std::move(*sheeted);
+    const ProjectReport pr = project_boundary(query, mesh, with_progress(guarded, options.progress));
+    const SmoothReport sr = smooth_mesh(query, mesh, with_progress(options.smooth, options.progress));
     report.first_attempt_min = report.smooth.final_min;
     if (sr.final_min > report.smooth.final_min) {
-      mesh = std::move(second);
       report.project = pr;
       report.smooth = sr;
       report.guarded = true;
+    } else {
+      mesh.nodes = std::move(first);
     }
   }
   return report;
