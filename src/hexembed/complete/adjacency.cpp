@@ -53,4 +53,11 @@ Csr node_quad_neighbours(const HexMesh& mesh) {
   return build(mesh.num_nodes(), pairs);
 }
 
+std::array<Vec3, 8> hex_points(const HexMesh& mesh, Index h) {
+  std::array<Vec3, 8> p;
+  const auto& hx = mesh.hexes[static_cast<std::size_t>(h)];
+  for (std::size_t k = 0; k < 8; ++k) p[k] = mesh.nodes[static_cast<std::size_t>(hx[k])];
+  return p;
+}
+
 }  // namespace hexembed

@@ -5,6 +5,7 @@
 
 #include "hexembed/mesh/hex_mesh.hpp"
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -29,5 +30,8 @@ Csr node_hexes(const HexMesh& mesh);
 /// Node -> nodes joined to it by an edge of a quad (the boundary graph; rows of interior nodes are
 /// empty).
 Csr node_quad_neighbours(const HexMesh& mesh);
+
+/// The 8 corner positions of hex h (model units), in the mesh's corner order.
+std::array<Vec3, 8> hex_points(const HexMesh& mesh, Index h);
 
 }  // namespace hexembed

@@ -190,24 +190,24 @@ ProjectReport project_boundary(const BRepQuery& query, HexMesh& mesh, const Proj
   const bool guard = options.guard_volume_relax;
   const Csr hexes_at = guard ? node_hexes(mesh) : Csr{};
   std::vector<double> hex_sj(guard ? mesh.hexes.size() : 0);
-  // The scaled Jacobian of hex h with node n at `at` (the others where they are; n = kNone: none moved).
+  auto sj = [&](std::size_t h) { return hex_scaled_jacobian(hex_points(mesh, static_cast<Index>(h))); };
+  // The scaled Jacobian of hex h with node n at `at` (the others where they are).
   auto sj_with = [&](std::size_t h, Index n, const Vec3& at) {
-    std::array<Vec3, 8> p;
-    const auto& hx = mesh.hexes[h];
-    for (std::size_t k = 0; k < 8; ++k) p[k] = hx[k] == n ? at : mesh.nodes[static_cast<std::size_t>(hx[k])];
+    std::array<Vec3, 8> p = hex_points(mesh, static_cast<Index>(h));
+    for (std::size_t k = 0; k < 8; ++k)
+      if (mesh.hexes[h][k] == n) p[k] = at;
     return hex_scaled_jacobian(p);
   };
   // What hex h may fall to in a round: the floor, or lower where a hex sharing a node with it is
   // already lower (a move that improves an inverted hex may cost its neighbours as much).
   std::vector<double> node_low(guard ? nn : 0), hex_low(guard ? mesh.hexes.size() : 0);
-  auto allowed = [&](std::size_t h, double sj) { return sj >= hex_low[h]; };
+  auto allowed = [&](std::size_t h, double value) { return value >= hex_low[h]; };
   std::vector<Vec3> inner_next(inner.size());
   std::vector<Vec3> old_pos;
   for (int it = 0; it < options.volume_relax_iterations; ++it) {
     // 4a: the scaled Jacobians before the round.
     if (guard) {
-      tbb::parallel_for(std::size_t{0}, hex_sj.size(),
-                        [&](std::size_t h) { hex_sj[h] = sj_with(h, kNone, Vec3::Zero()); });
+      tbb::parallel_for(std::size_t{0}, hex_sj.size(), [&](std::size_t h) { hex_sj[h] = sj(h); });
       tbb::parallel_for(std::size_t{0}, nn, [&](std::size_t n) {
         double low = options.guard_floor;
         for (Index h : hexes_at.row(static_cast<Index>(n))) low = std::min(low, hex_sj[static_cast<std::size_t>(h)]);
@@ -252,7 +252,7 @@ ProjectReport project_boundary(const BRepQuery& query, HexMesh& mesh, const Proj
       std::vector<char> bad(check.size(), 0);
       tbb::parallel_for(std::size_t{0}, check.size(), [&](std::size_t j) {
         const auto h = static_cast<std::size_t>(check[j]);
-        bad[j] = allowed(h, sj_with(h, kNone, Vec3::Zero())) ? 0 : 1;
+        bad[j] = allowed(h, sj(h)) ? 0 : 1;
       });
       std::vector<Index> next_check;
       for (std::size_t j = 0; j < check.size(); ++j) {

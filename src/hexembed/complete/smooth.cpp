@@ -15,12 +15,6 @@ namespace hexembed {
 
 namespace {
 
-std::array<Vec3, 8> hex_points(const HexMesh& m, Index h) {
-  std::array<Vec3, 8> p;
-  for (std::size_t k = 0; k < 8; ++k) p[k] = m.nodes[static_cast<std::size_t>(m.hexes[static_cast<std::size_t>(h)][k])];
-  return p;
-}
-
 /// Greedy colouring in node order: the smallest colour no node sharing a hex already has.
 std::vector<int> colour_nodes(const HexMesh& mesh, const Csr& hexes_of, int* count) {
   const auto n = static_cast<std::size_t>(mesh.num_nodes());

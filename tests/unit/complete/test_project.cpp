@@ -3,7 +3,7 @@
 #include "hexembed/complete/project.hpp"
 
 #include "hexembed/complete/pillow.hpp"
-#include "hexembed/quality/metrics.hpp"
+#include "hexembed/quality/mesh_quality.hpp"
 
 #include "hexembed/brep/finalize.hpp"
 #include "hexembed/brep/primitives.hpp"
@@ -83,15 +83,7 @@ TEST(Project, GuardedRelaxationKeepsEveryHexWithinItsAllowance) {
   HexMesh sheeted = test::base_mesh(b, 12);
   pillow_surfaces(sheeted);
   pillow_curves(sheeted);
-  auto sj_of = [](const HexMesh& m) {
-    std::vector<double> sj(m.hexes.size());
-    for (std::size_t h = 0; h < m.hexes.size(); ++h) {
-      std::array<Vec3, 8> p;
-      for (std::size_t k = 0; k < 8; ++k) p[k] = m.nodes[static_cast<std::size_t>(m.hexes[h][k])];
-      sj[h] = hex_scaled_jacobian(p);
-    }
-    return sj;
-  };
+  auto sj_of = [](const HexMesh& m) { return measure_quality(m).scaled_jacobian; };
   auto project = [&](int iterations, bool guard, double floor) {
     HexMesh m = sheeted;
     ProjectOptions o;
