@@ -113,6 +113,17 @@ std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoin
                               const std::function<bool(GridIndex)>& edge_allowed, const CurvePathOptions& o) {
   const double h = grid.spacing();
   const double len = field.length();
+  // Progress along the curve. A vertex-less closed curve starts and ends at one node; its arc
+  // length is counted from that node's closest point, which may lie just before or just after the
+  // curve's first point, so that the chain goes once around without crossing the origin anywhere
+  // but at its last step.
+  const double origin = closed_no_vertex ? field.node(ends.target).arc_length : 0.0;
+  auto progress = [&](GridIndex n) {
+    const double s = field.node(n).arc_length;
+    if (!closed_no_vertex) return s;
+    const double t = s - origin;
+    return t < 0.0 ? t + len : t;
+  };
   using Key = std::int64_t;  // node * 8 + incoming direction
   auto key = [](GridIndex n, int d) { return n * 8 + d; };
   std::unordered_map<Key, double> dist;
@@ -133,7 +144,7 @@ std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoin
     if (++expanded > max_expanded) break;
     const GridIndex n = k / 8;
     const int din = static_cast<int>(k % 8);
-    const double s_here = field.node(n).arc_length;
+    const double s_here = progress(n);
     // Reaching the target: add the turn into the fixed end edge.
     if (n == ends.target && k != k0) {
       const double total = cost + ((ends.end_dir >= 0 && ends.end_dir != din) ? o.turn_weight : 0.0);
@@ -153,9 +164,9 @@ std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoin
       if (m == ends.source) continue;
       const CurvePoint& pm = field.node(m);
       if (!is_target && pm.distance > tube) continue;
-      // Progress along the curve: no going back, no jumps (closest points far apart on the curve).
-      double ds = pm.arc_length - s_here;
-      if (closed_no_vertex && is_target) ds = (len - s_here) + pm.arc_length;
+      // Progress along the curve: no going back, no jumps (closest points far apart on the curve);
+      // the step onto a closed curve's start node closes the turn.
+      const double ds = (closed_no_vertex && is_target ? len : progress(m)) - s_here;
       if (ds < -0.75 * h || ds > 3.0 * h) continue;
       const GridIndex e = edge_towards(grid, n, d);
       if (edge_allowed && !edge_allowed(e)) continue;
@@ -221,6 +232,98 @@ bool separates_all(const Embedding& embedding, GridIndex edge,
   return true;
 }
 
+namespace {
+
+/// The edges curve c's chain may use: with `on_boundary`, those on the boundary of the cells
+/// labelled so far (the volume of the curve's first surface on one side) that lie where every pair
+/// of volumes the curve's surfaces separate meets. Empty (anything goes) without it.
+std::function<bool(GridIndex)> chain_edge_rule(const BRep& brep, const Embedding& embedding, CurveId c,
+                                               bool on_boundary) {
+  const Curve& cv = brep.curves[static_cast<std::size_t>(c)];
+  if (!on_boundary || cv.surfaces.empty()) return {};
+  const Surface& s0 = brep.surfaces[static_cast<std::size_t>(cv.surfaces[0])];
+  const VolumeId v = s0.inner != kNone ? s0.inner : s0.outer;
+  // The pairs of volumes the curve's surfaces separate (kNone: outside). In an assembly a curve
+  // where three or four volumes meet must lie where all of them meet, not merely on one volume's
+  // boundary: a chain beside the junction lets the front of one surface run past the curve onto
+  // the next (section 6).
+  std::vector<std::pair<VolumeId, VolumeId>> pairs;
+  for (SurfaceId sid : cv.surfaces) {
+    const Surface& sf = brep.surfaces[static_cast<std::size_t>(sid)];
+    pairs.emplace_back(std::min(sf.inner, sf.outer), std::max(sf.inner, sf.outer));
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return [&embedding, v, pairs](GridIndex edge) {
+    int first = 0, count = 0;
+    if (!boundary_run(embedding, edge, v, &first, &count)) return false;
+    return separates_all(embedding, edge, pairs);
+  };
+}
+
+/// The start of a vertex-less closed curve's chain (section 4.2: closed curves): a grid edge from
+/// a node n0 near the curve's first point to its neighbour `source`, which the search leaves from
+/// and comes back to n0 at the end. The edge must be one the chain may use (`chain_edge_rule`),
+/// both nodes free, and the step must go forward along the curve (by at most 3 cells), so that the
+/// search, which counts arc length from n0, goes once around.
+/// First tried: the node nearest the first point, leaving along the grid direction that best
+/// matches the curve there (eq. 1's V_M . V_G); when that edge is not usable, the best of the edges
+/// at the 27 nodes around it by the search's own edge cost. Fills `e`; false when none is usable.
+bool closed_curve_start(const BRepQuery& query, const Embedding& embedding, CurveId c,
+                        const std::unordered_set<GridIndex>& blocked, const CurvePathOptions& o, Endpoints& e) {
+  const BRep& brep = query.brep();
+  const Grid& grid = embedding.grid();
+  const double h = grid.spacing();
+  const Curve& cv = brep.curves[static_cast<std::size_t>(c)];
+  CurveField field(query, grid, c);
+  const double len = field.length();
+  const std::function<bool(GridIndex)> allowed = chain_edge_rule(brep, embedding, c, o.on_boundary);
+  auto usable = [&](GridIndex n0, int d) {
+    const GridIndex m = step(grid, n0, d);
+    if (m == kNoGrid || blocked.count(n0) || blocked.count(m)) return false;
+    if (allowed && !allowed(edge_towards(grid, n0, d))) return false;
+    double gap = field.node(m).arc_length - field.node(n0).arc_length;
+    if (gap < -0.5 * len) gap += len;
+    if (gap > 0.5 * len) gap -= len;
+    return gap > 0.0 && gap <= 3.0 * h;
+  };
+  auto take = [&](GridIndex n0, int d) {
+    e.start_node = e.end_node = e.target = n0;
+    e.start_dir = d;
+    e.source = step(grid, n0, d);
+  };
+  const Vec3 p0 = grid.transform().to_grid(brep.points[static_cast<std::size_t>(cv.points[0])]);
+  const Vec3 p1 = grid.transform().to_grid(brep.points[static_cast<std::size_t>(cv.points[1])]);
+  const Int3 near = grid.nearest_node(p0);
+  int best = 0;
+  for (int d = 1; d < 6; ++d)
+    if (dir_vector(d).dot(p1 - p0) > dir_vector(best).dot(p1 - p0)) best = d;
+  if (usable(grid.node_id(near), best)) {
+    take(grid.node_id(near), best);
+    return true;
+  }
+  std::tuple<double, GridIndex, int> pick{std::numeric_limits<double>::infinity(), kNoGrid, -1};
+  for (int o27 = 0; o27 < 27; ++o27) {
+    const Int3 q{near[0] + o27 % 3 - 1, near[1] + (o27 / 3) % 3 - 1, near[2] + o27 / 9 - 1};
+    if (!grid.node_in_range(q)) continue;
+    const GridIndex n0 = grid.node_id(q);
+    for (int d = 0; d < 6; ++d) {
+      if (!usable(n0, d)) continue;
+      const CurvePoint& pe = field.edge(edge_towards(grid, n0, d));
+      const double dn0 = field.node(n0).distance / h, de = pe.distance / h;
+      const double cost = o.distance_weight * (dn0 * dn0 + de * de) +
+                          o.alignment_weight * (1.0 - dir_vector(d).dot(field.tangent_in_grid(pe)));
+      const std::tuple<double, GridIndex, int> key{cost, n0, d};
+      if (key < pick) pick = key;
+    }
+  }
+  if (std::get<1>(pick) == kNoGrid) return false;
+  take(std::get<1>(pick), std::get<2>(pick));
+  return true;
+}
+
+}  // namespace
+
 EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, CurveEmbedding& out,
                               const CurvePathOptions& options) {
   const BRep& brep = query.brep();
@@ -252,26 +355,12 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
     const Curve& cv = brep.curves[static_cast<std::size_t>(c)];
     Endpoints& e = ends[static_cast<std::size_t>(c)];
     if (cv.start == kNone) {
-      // A closed curve without a vertex: start at the free node nearest its first point, leaving
-      // along the grid direction that best matches the curve there (eq. 1's V_M . V_G).
-      const Vec3 p0 = grid.transform().to_grid(brep.points[static_cast<std::size_t>(cv.points[0])]);
-      const Vec3 p1 = grid.transform().to_grid(brep.points[static_cast<std::size_t>(cv.points[1])]);
-      GridIndex n0 = grid.node_id(grid.nearest_node(p0));
-      if (blocked.count(n0)) {
-        fail(c, "collision", "the grid node nearest to this closed curve is taken by another entity");
+      if (!closed_curve_start(query, embedding, c, blocked, options, e)) {
+        fail(c, "collision",
+             "no free grid edge near this closed curve's first point lies on the boundary where its chain must run");
         continue;
       }
-      int best = 0;
-      for (int d = 1; d < 6; ++d)
-        if (dir_vector(d).dot(p1 - p0) > dir_vector(best).dot(p1 - p0)) best = d;
-      e.start_node = e.end_node = e.target = n0;
-      e.start_dir = best;
-      e.source = step(grid, n0, best);
-      if (e.source == kNoGrid || blocked.count(e.source)) {
-        fail(c, "collision", "no free grid edge leaves the start node of this closed curve");
-        continue;
-      }
-      blocked.insert(n0);
+      blocked.insert(e.start_node);
       blocked.insert(e.source);
       continue;
     }
@@ -352,27 +441,7 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
       std::unordered_set<GridIndex> mine = blocked;
       mine.erase(e.source);
       mine.erase(e.target);
-      std::function<bool(GridIndex)> allowed;
-      if (options.on_boundary && !cv.surfaces.empty()) {
-        const Surface& s0 = brep.surfaces[static_cast<std::size_t>(cv.surfaces[0])];
-        const VolumeId v = s0.inner != kNone ? s0.inner : s0.outer;
-        // The pairs of volumes the curve's surfaces separate (kNone: outside). In an assembly a
-        // curve where three or four volumes meet must lie where all of them meet, not merely on
-        // one volume's boundary: a chain beside the junction lets the front of one surface run
-        // past the curve onto the next (section 6).
-        std::vector<std::pair<VolumeId, VolumeId>> pairs;
-        for (SurfaceId sid : cv.surfaces) {
-          const Surface& sf = brep.surfaces[static_cast<std::size_t>(sid)];
-          pairs.emplace_back(std::min(sf.inner, sf.outer), std::max(sf.inner, sf.outer));
-        }
-        std::sort(pairs.begin(), pairs.end());
-        pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-        allowed = [&embedding, v, pairs](GridIndex edge) {
-          int first = 0, count = 0;
-          if (!boundary_run(embedding, edge, v, &first, &count)) return false;
-          return separates_all(embedding, edge, pairs);
-        };
-      }
+      const std::function<bool(GridIndex)> allowed = chain_edge_rule(brep, embedding, c, options.on_boundary);
       const std::vector<GridIndex> mid = search(grid, field, e, mine, tube, closed_no_vertex, allowed, options);
       if (mid.empty()) return false;
       path.nodes.push_back(e.start_node);

@@ -445,6 +445,31 @@ bool is_straight(const BRep& brep, const Curve& cu) {
   return true;
 }
 
+/// True when the curve runs straight for at least `reach` (model units) from its start
+/// (`at_start`) or end: its polyline up to that arc length lies on the line of its first segment
+/// (within 1e-6 of `reach`). A curve that bends only further away, like a line that runs into a
+/// fillet, leaves its vertex like a straight one.
+bool starts_straight(const BRep& brep, const Curve& cu, bool at_start, double reach) {
+  const std::size_t n = cu.points.size();
+  if (n < 2 || !(reach > 0)) return false;
+  auto pt = [&](std::size_t i) { return brep.points[static_cast<std::size_t>(cu.points[at_start ? i : n - 1 - i])]; };
+  const Vec3 a = pt(0);
+  const Vec3 first = pt(1) - a;
+  if (!(first.norm() > 0)) return false;
+  const Vec3 u = first.normalized();
+  double s = 0.0;
+  for (std::size_t i = 1; i < n && s < reach; ++i) {
+    const Vec3 seg = pt(i) - pt(i - 1);
+    const double l = seg.norm();
+    // The point at arc length min(s + l, reach): a segment that crosses `reach` counts up to there.
+    const Vec3 q = s + l > reach ? Vec3(pt(i - 1) + seg * ((reach - s) / l)) : pt(i);
+    s += l;
+    const Vec3 d = q - a;
+    if ((d - d.dot(u) * u).norm() > 1e-6 * reach) return false;
+  }
+  return true;
+}
+
 std::string where_text(const Vec3& p) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", p.x(), p.y(), p.z()); }
 
 }  // namespace
@@ -621,13 +646,19 @@ EmbedReport embed_vertices(const BRep& brep, const BRepQuery& query, Embedding& 
     std::sort(r.begin(), r.end());
     r.erase(std::unique(r.begin(), r.end()), r.end());
   }
-  // The directions the curved curves leave each vertex in (straight ones need none).
+  // The directions the curved curves leave each vertex in (straight ones need none). Where the
+  // polylines are the model itself (triangle-mesh input, no tessellation), a curve that leaves a
+  // vertex straight for 4 cells and bends only further on counts as straight there. A CAD curve's
+  // polyline only approximates a smooth curve, arc or B-spline, whose closest point from a node
+  // behind the vertex lies past the curve's end; CAD curves keep the rule (docs/embedding.md).
+  const bool exact_polylines = !(brep.info.tessellation_deflection > 0.0);
   std::vector<std::vector<Vec3>> fronts(static_cast<std::size_t>(nv));
   for (CurveId c = 0; c < brep.num_curves(); ++c) {
     const Curve& cu = brep.curves[static_cast<std::size_t>(c)];
     if (cu.start == kNone || is_straight(brep, cu)) continue;
     for (const bool at_start : {true, false}) {
       const VertexId v = at_start ? cu.start : cu.end;
+      if (exact_polylines && starts_straight(brep, cu, at_start, 4.0 * h)) continue;  // no arc start at v
       const Vec3 t = xf.vector_to_grid(curve_end_geometry(brep, c, at_start, 0.5 * h).direction);
       if (t.norm() > 0) fronts[static_cast<std::size_t>(v)].push_back(t.normalized());
     }

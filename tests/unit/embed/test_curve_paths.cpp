@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "faceted_models.hpp"
+
 #include <cmath>
 #include <set>
 
@@ -25,9 +27,9 @@ struct Staged {
   EmbedReport report;
 };
 
-std::unique_ptr<Staged> stage_box(const Vec3& lo, const Vec3& hi, double h, bool on_boundary) {
+std::unique_ptr<Staged> stage_brep(BRep brep, double h, bool on_boundary) {
   auto s = std::make_unique<Staged>();
-  s->brep = box_brep(lo, hi, 3);
+  s->brep = std::move(brep);
   s->query = std::make_unique<BRepQuery>(s->brep);
   GridOptions go;
   go.cell_size = h;
@@ -49,6 +51,10 @@ std::unique_ptr<Staged> stage_box(const Vec3& lo, const Vec3& hi, double h, bool
   co.on_boundary = on_boundary;
   s->report = embed_curve_paths(*s->query, *s->emb, s->curves, co);
   return s;
+}
+
+std::unique_ptr<Staged> stage_box(const Vec3& lo, const Vec3& hi, double h, bool on_boundary) {
+  return stage_brep(box_brep(lo, hi, 3), h, on_boundary);
 }
 
 }  // namespace
@@ -122,4 +128,38 @@ TEST(CurvePaths, SeparatesAllNamesTheJunctionEdgesOfThreeVolumes) {
   emb.set_cell_owner(cells[2], 0);
   EXPECT_TRUE(separates_all(emb, e, {P{kNone, 0}}));
   EXPECT_FALSE(separates_all(emb, e, {P{0, 1}, P{kNone, 0}})) << "a chain here would let the fronts pass the curve";
+}
+
+// Closed curves without vertices (section 4.2): the chain starts at a grid edge near the curve's
+// first point and must come back to it after a whole turn. Wherever that first point falls
+// against the grid (here: the rims of a cylinder turned through one facet in twelve steps), the
+// start node may lie just before or just after it on the curve; neither may block the chain, nor
+// may the chain close early around a grid face near its start.
+TEST(CurvePaths, ClosedCurvesWithoutVerticesCloseAfterAWholeTurn) {
+  const double r = 1.3;
+  const int n = 36;
+  for (const double tilt : {0.0, 0.5})
+  for (const double h : {0.25, 0.5})
+  for (int k = 0; k < 12; ++k) {
+    const double phase = (2.0 * M_PI / n) * k / 12.0;
+    auto s = stage_brep(test::faceted_cylinder(r, 0.8, n, phase, tilt), h, true);
+    ASSERT_EQ(s->brep.num_vertices(), 0);
+    ASSERT_EQ(s->brep.num_curves(), 2);
+    ASSERT_TRUE(s->report.ok()) << "tilt " << tilt << ", cell " << h << ", phase step " << k << ": " << s->report.failures.front().reason;
+    for (CurveId c = 0; c < 2; ++c) {
+      const CurvePath& p = s->curves.paths[static_cast<std::size_t>(c)];
+      ASSERT_FALSE(p.empty());
+      EXPECT_EQ(p.nodes.front(), p.nodes.back()) << "a cycle";
+      // A staircase around a circle has about 8 r / h edges; a loop that closed early has 4.
+      EXPECT_GE(static_cast<double>(p.edges.size()), 6.0 * r / h) << "tilt " << tilt << ", cell " << h << ", phase step " << k << ", curve " << c;
+      std::set<GridIndex> seen(p.nodes.begin() + 1, p.nodes.end());
+      EXPECT_EQ(seen.size(), p.nodes.size() - 1) << "simple";
+      for (GridIndex e : p.edges) {
+        int first = 0, count = 0;
+        EXPECT_TRUE(boundary_run(*s->emb, e, 0, &first, &count)) << "phase step " << k << ": on the boundary";
+      }
+      for (GridIndex nd : p.nodes)
+        EXPECT_LT(s->query->closest_on_curve(c, s->grid.node_position(nd)).distance, 1.75 * h + 1e-9);
+    }
+  }
 }

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "faceted_models.hpp"
+
 #include <tbb/global_control.h>
 
 using namespace hexembed;
@@ -19,11 +21,8 @@ struct Outcome {
   HexMesh mesh;
 };
 
-Outcome embed_and_verify(const BRep& brep, std::int64_t cells) {
+Outcome embed_and_verify_on(const BRep& brep, const Grid& grid) {
   const BRepQuery query(brep);
-  GridOptions go;
-  go.cells = cells;
-  const Grid grid = make_grid(brep.points, {}, go);
   Embedding emb(grid);
   Outcome r;
   r.report = embed_features(query, emb);
@@ -32,6 +31,12 @@ Outcome embed_and_verify(const BRep& brep, std::int64_t cells) {
   vo.match_by_geometry = false;
   r.verify = verify_against_brep(r.mesh, brep, query, vo);
   return r;
+}
+
+Outcome embed_and_verify(const BRep& brep, std::int64_t cells) {
+  GridOptions go;
+  go.cells = cells;
+  return embed_and_verify_on(brep, make_grid(brep.points, {}, go));
 }
 
 std::string first(const Outcome& r) {
@@ -96,4 +101,25 @@ TEST(EmbedFeatures, SameResultForAnyThreadCount) {
   EXPECT_EQ(one.quad_surface, two.quad_surface);
   EXPECT_EQ(one.lines, two.lines);
   EXPECT_EQ(one.vertex_node, two.vertex_node);
+}
+
+// Triangle-mesh models with the shapes where netgen_hinge.stl and occt_sh1.stl failed: a hinge
+// leaf's end, whose corner has a curve that leaves straight and bends only at the knuckle, on a
+// grid that puts the corner 0.634 of a cell into its cell; and closed curves without vertices
+// (tilted cylinders, their rims' first points turned through one facet in steps).
+TEST(EmbedFeatures, FacetedHingeAndClosedRimsAreTopologicallyEquivalent) {
+  const BRep hinge = test::faceted_prism(test::hinge_profile(), 4.0);
+  const Outcome a = embed_and_verify_on(hinge, Grid(Vec3(-2, 3.183 - 12 * 0.5, -2), 0.5, {16, 24, 18}));
+  EXPECT_TRUE(a.report.ok()) << first(a);
+  EXPECT_TRUE(a.verify.ok()) << first(a);
+  for (const int cells : {20, 40}) {
+    const Outcome b = embed_and_verify(hinge, cells);
+    EXPECT_TRUE(b.report.ok() && b.verify.ok()) << "hinge at " << cells << ": " << first(b);
+  }
+  for (int k = 0; k < 6; ++k) {
+    const BRep cyl = test::faceted_cylinder(1.3, 0.8, 36, (2.0 * M_PI / 36) * k / 6.0, 0.5);
+    ASSERT_EQ(cyl.num_vertices(), 0);
+    const Outcome c = embed_and_verify(cyl, 20);
+    EXPECT_TRUE(c.report.ok() && c.verify.ok()) << "cylinder, phase step " << k << ": " << first(c);
+  }
 }

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "faceted_models.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -259,6 +261,31 @@ TEST(EmbedVertices, AssignNodesInFrontOfArcs) {
   const std::vector<Vec3> on{Vec3(2, 2, 2)};
   EXPECT_EQ(assign_vertex_nodes(g, on, related, 2, nullptr, plus_x)[0], (Int3{2, 2, 2}));
   EXPECT_THROW((void)assign_vertex_nodes(g, pts, related, 2, nullptr, std::vector<std::vector<Vec3>>(2)), InvalidInput);
+}
+
+// A curve that is curved further on but leaves its vertex straight is no arc start there: at the
+// hinge leaf's corner the straight bottom line (curved only where it runs into the knuckle) and
+// the rising arc leave 142 degrees apart, and counting both as arcs left only the cell corner
+// inside the solid, 1.2 cells away, whose edges could not carry the straight curve along x.
+TEST(EmbedVertices, CurveLeavingStraightIsNoArcStart) {
+  const BRep b = test::faceted_prism(test::hinge_profile(), 4.0);
+  ASSERT_EQ(b.num_vertices(), 4);
+  // Cell 0.5; the planes x = 0 and z = 0 pass through the corner (0, 3, 0), which lies 0.634 of a
+  // cell into its cell along y (between the planes y = 2.683 and y = 3.183).
+  Embedding emb(grid_over(Vec3(-2, 3.183 - 12 * 0.5, -2), 0.5, Vec3(6, 6, 7)));
+  const StageRun r = run_stage(b, emb);
+  EXPECT_TRUE(r.report.ok()) << (r.report.failures.empty() ? "" : r.report.failures[0].reason);
+  int corners = 0;
+  for (VertexId v = 0; v < b.num_vertices(); ++v) {
+    const Vec3 p = b.vertex_point(v);
+    if (std::abs(p.y() - 3.0) > 1e-9 || std::abs(p.z()) > 1e-9) continue;  // the top corners
+    ++corners;
+    const Int3 want = emb.grid().nearest_node(emb.grid().transform().to_grid(p));
+    EXPECT_EQ(r.ve.vertices[v].coord, want) << "vertex " << v << " at " << p.transpose();
+    EXPECT_NEAR((emb.grid().node_position(r.ve.vertices[v].coord) - p).norm(), 0.183, 1e-9);
+  }
+  EXPECT_EQ(corners, 2);
+  check_vertex_neighbourhoods(b, emb, r.ve);
 }
 
 TEST(EmbedVertices, CurveBetweenAdjacentNodesTakesTheirEdge) {
