@@ -324,6 +324,20 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
                     {"suggested_cell_size", 0.5 * f.size}});
     report.data()["features_below_cell"] = js;
   }
+  // Entities the mesh follows at more than a cell on average (a chain cutting across a fillet, a
+  // patch beside its surface): the topology holds, but a matching by geometry, as hexcheck does,
+  // would not find them. Named, with a size that would halve their distance in cells at least.
+  const std::vector<FarEntity>& far = vr.far_entities;
+  auto far_size = [&](const FarEntity& f) { return 0.5 * grid.spacing() / std::max(1.0, f.mean_cells); };
+  {
+    std::vector<nlohmann::json> js;
+    for (const FarEntity& f : far)
+      js.push_back({{"entity", fmt::format("{} {}", dim_name(f.dim), f.id)},
+                    {"mean_distance_cells", f.mean_cells},
+                    {"where", {f.where.x(), f.where.y(), f.where.z()}},
+                    {"suggested_cell_size", far_size(f)}});
+    report.data()["far_from_geometry"] = js;
+  }
   report.data()["quality"] = {
       {"min_scaled_jacobian", quality.min_scaled_jacobian},
       {"mean_scaled_jacobian", quality.mean_scaled_jacobian},
@@ -426,6 +440,17 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
                     "not resolved: {}{}",
                     small.size(), grid.spacing(), list,
                     small.size() > kShown ? fmt::format("; {} more in the report", small.size() - kShown) : ""));
+  }
+  if (!far.empty()) {
+    std::string list;
+    constexpr std::size_t kShown = 6;
+    for (std::size_t i = 0; i < std::min(far.size(), kShown); ++i)
+      list += fmt::format("{}{} {} ({:.2f} cells, farthest at ({:.4g}, {:.4g}, {:.4g}): --cell-size {:.3g})", i ? "; " : "",
+                          dim_name(far[i].dim), far[i].id, far[i].mean_cells, far[i].where.x(), far[i].where.y(),
+                          far[i].where.z(), far_size(far[i]));
+    say(common, fmt::format("hexembed: warning: {} {} more than a cell from {} geometry on average: {}{}", far.size(),
+                            far.size() == 1 ? "entity lies" : "entities lie", far.size() == 1 ? "its" : "their", list,
+                            far.size() > kShown ? fmt::format("; {} more in the report", far.size() - kShown) : ""));
   }
   say(common,
       fmt::format("hexembed: scaled Jacobian min {:.3f} mean {:.3f}; condition max {:.3g}; edge ratio max {:.3g}",

@@ -13,7 +13,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdio>
+#include <string>
+#include <utility>
 
 using namespace hexembed;
 namespace fs = std::filesystem;
@@ -130,3 +133,47 @@ TEST(PaperPyramid7, ValenceSevenEndsWithTheDiagnostic) {
   EXPECT_EQ(r.failures.front().kind, "valence");
   EXPECT_EQ(r.failures.front().entity.dim, Dim::Vertex);
 }
+
+// The visible triangle meshes at the resolution the tool picks itself, made by the hexembed command
+// (base stage). hexcheck cannot import a triangle mesh as CAD, so it judges topology and ownership
+// alone; the entity counts it reports must be the B-Rep's (`hexembed info --json`). netgen_hinge
+// and occt_sh1 failed here before closed curves without vertices and curves that leave a vertex
+// straight were handled (docs/embedding.md). cino_3holes (470k hexes) is left out for hexcheck's time.
+class VisibleTriangleMesh : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(VisibleTriangleMesh, BaseMeshPassesHexcheckAtTheDefaultResolution) {
+  const std::string& name = GetParam();
+  const fs::path model = test::shared_model("visible/" + name);
+  if (model.empty()) GTEST_SKIP() << "../shared/models/visible/" << name << " absent";
+  if (!test::have_python_oracles()) GTEST_SKIP() << "/usr/bin/python3 lacks gmsh/numpy/scipy for hexcheck.py";
+  const std::string exe = std::string(HEXEMBED_BINARY_DIR) + "/hexembed";
+  const fs::path msh = test::temp_dir("corpus_trimesh") / (model.stem().string() + ".msh");
+  std::string out;
+  ASSERT_EQ(test::run_command(exe + " mesh " + model.string() + " --stage base -q -o " + msh.string(), &out), 0) << out;
+  std::string info;
+  ASSERT_EQ(test::run_command(exe + " info --json " + model.string(), &info), 0) << info;
+  ASSERT_EQ(test::run_hexcheck(msh, {}, "", &out), 0) << out;
+  // hexcheck's summary: "... entities={'points': P, 'curves': C, 'surfaces': S, 'volumes': V}".
+  auto count_in = [](const std::string& text, const std::string& key, const std::string& sep) {
+    const std::size_t at = text.rfind(key);
+    if (at == std::string::npos) return -1L;
+    return std::stol(text.substr(text.find(sep, at + key.size()) + sep.size()));
+  };
+  for (const auto& [checker, ours] : {std::pair<std::string, std::string>{"'points'", "\"vertices\""},
+                                      {"'curves'", "\"curves\""},
+                                      {"'surfaces'", "\"surfaces\""},
+                                      {"'volumes'", "\"volumes\""}}) {
+    EXPECT_EQ(count_in(out, checker, ":"), count_in(info, ours, ":")) << name << ": " << checker;
+  }
+  EXPECT_EQ(count_in(out, "'volumes'", ":"), 1) << out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Visible, VisibleTriangleMesh,
+                         ::testing::Values("netgen_hinge.stl", "occt_sh1.stl", "c3d_fandisk.obj",
+                                           "cino_cube_minus_sphere.obj"),
+                         [](const auto& info) {
+                           std::string n = fs::path(info.param).stem().string();
+                           for (char& ch : n)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n;
+                         });

@@ -59,8 +59,8 @@ fs::path hexcheck_path() {
 }
 
 int run_hexcheck(const fs::path& mesh, const fs::path& cad, const std::string& options, std::string* output) {
-  return run_command("/usr/bin/python3 " + hexcheck_path().string() + " " + mesh.string() + " --cad " + cad.string() +
-                         (options.empty() ? "" : " " + options),
+  return run_command("/usr/bin/python3 " + hexcheck_path().string() + " " + mesh.string() +
+                         (cad.empty() ? "" : " --cad " + cad.string()) + (options.empty() ? "" : " " + options),
                      output);
 }
 

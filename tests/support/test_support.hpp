@@ -21,7 +21,9 @@ bool have_python_oracles();
 /// Path of ../shared/tools/hexcheck.py (empty when absent).
 std::filesystem::path hexcheck_path();
 /// Runs hexcheck.py on `mesh` against the CAD model `cad` with extra `options` (e.g. "--min-sj 0.2")
-/// through /usr/bin/python3; returns its exit status and fills `output` with what it printed.
+/// through /usr/bin/python3; returns its exit status and fills `output` with what it printed. With an
+/// empty `cad` (a triangle-mesh model, which hexcheck cannot import) it judges the mesh's topology
+/// and ownership alone.
 int run_hexcheck(const std::filesystem::path& mesh, const std::filesystem::path& cad, const std::string& options = "",
                  std::string* output = nullptr);
 

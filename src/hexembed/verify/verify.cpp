@@ -934,15 +934,32 @@ class BRepChecker {
     if (bad) fail("{} surfaces whose patch topology (Euler characteristic) differs from the B-Rep surface", bad);
   }
 
-  // Step 6: distances of owned nodes to their matched entity, in median hex edges.
+  // Step 6: distances of owned nodes to their matched entity, in median hex edges; the entities
+  // farther than the tolerance on average (by B-Rep id, curves then surfaces).
   void measure_distances() {
-    double ds = 0.0, dc = 0.0;
-    for (const auto& [s, cs] : s2c_) {
-      for (double d : distances(2, cs, surface_items_.at(s))) ds = std::max(ds, d);
-    }
-    for (const auto& [c, cc] : c2c_) {
-      for (double d : distances(1, cc, curve_items_.at(c))) dc = std::max(dc, d);
-    }
+    auto measure = [&](int dim, const std::map<Index, Index>& m2c, const std::map<Index, std::vector<Index>>& items) {
+      double worst = 0.0;
+      for (const auto& [mt, ct] : m2c) {
+        const std::vector<Index>& nodes = items.at(mt);
+        const std::vector<double> d = distances(dim, ct, nodes);
+        if (d.empty()) continue;
+        double sum = 0.0;
+        std::size_t far = 0;
+        for (std::size_t i = 0; i < d.size(); ++i) {
+          sum += d[i];
+          if (d[i] > d[far]) far = i;
+        }
+        worst = std::max(worst, d[far]);
+        const double mean = sum / static_cast<double>(d.size());
+        if (mean > tol_) rep_.far_entities.push_back({dim == 1 ? Dim::Curve : Dim::Surface, ct, mean / f_.h, node(nodes[far])});
+      }
+      return worst;
+    };
+    const double dc = measure(1, c2c_, curve_items_);
+    const double ds = measure(2, s2c_, surface_items_);
+    std::stable_sort(rep_.far_entities.begin(), rep_.far_entities.end(), [](const FarEntity& a, const FarEntity& b) {
+      return std::pair(a.dim, a.id) < std::pair(b.dim, b.id);
+    });
     rep_.figures["max_surface_node_distance_cells"] = ds / f_.h;
     rep_.figures["max_curve_node_distance_cells"] = dc / f_.h;
   }

@@ -47,10 +47,25 @@ struct VerifyOptions {
 /// vertices/curves/surfaces/volumes (mesh topology); with a B-Rep also brep_vertices/brep_curves
 /// (feature ones)/brep_surfaces/brep_volumes, max_surface_node_distance_cells,
 /// max_curve_node_distance_cells, max_vertex_distance_cells (in median hex edges) and volume_ratio.
+/// A B-Rep curve or surface whose mesh entity's owned nodes lie farther from it, on average, than the
+/// matching tolerance: what a matching by geometry (hexcheck's) cannot pair with it. `id` is the
+/// B-Rep entity's; `mean_cells` in median hex edges; `where` (model units) its owned node farthest
+/// from it.
+struct FarEntity {
+  Dim dim = Dim::None;
+  Index id = kNone;
+  double mean_cells = 0.0;
+  Vec3 where = Vec3::Zero();
+};
+
 struct VerifyReport {
   std::vector<std::string> failures;
   std::map<std::string, double> figures;  ///< hexes, nodes, min_scaled_jacobian, ...
   std::vector<int> surface_euler;         ///< per mesh surface, V - E + F of its quads
+  /// With a B-Rep, in either matching mode: the matched entities farther than tolerance_cells on
+  /// average (by B-Rep id; none when the matching by geometry left them unmatched). A finding, not
+  /// a failure: the topology may still be right while a feature is not resolved.
+  std::vector<FarEntity> far_entities;
 
   [[nodiscard]] bool ok() const { return failures.empty(); }
 };

@@ -260,7 +260,43 @@ TEST(VerifyAgainstBRep, BoxMatchesBoxBRep) {
     EXPECT_LT(r.figures.at("max_vertex_distance_cells"), 1e-9);
     EXPECT_NEAR(r.figures.at("volume_ratio"), 1.0, 1e-12);
     EXPECT_EQ(r.figures.at("brep_curves"), 12);
+    EXPECT_TRUE(r.far_entities.empty());
   }
+}
+
+// Entities the mesh follows at more than the tolerance on average are named (by B-Rep id), with
+// their mean distance in cells and the owned node farthest from them: a finding, not a failure.
+TEST(VerifyAgainstBRep, EntitiesFartherThanACellOnAverageAreNamed) {
+  const BRep b = box_brep(Vec3(1.5, 0, 0), Vec3(5.5, 4, 4), 1);  // the mesh's box moved 1.5 cells along x
+  const BRepQuery q(b);
+  const HexMesh m = structured_box_mesh(Vec3(0, 0, 0), Vec3(4, 4, 4), {4, 4, 4});
+  VerifyOptions o;
+  o.match_by_geometry = false;
+  const VerifyReport r = verify_against_brep(m, b, q, o);
+  // Far: the two faces across x (1.5 cells everywhere) and their 8 curves. Not far: the faces and
+  // curves along x, whose nodes lie on them but for the first 1.5 cells (mean 0.4 cells).
+  int surfaces = 0, curves = 0;
+  for (const FarEntity& f : r.far_entities) {
+    EXPECT_NEAR(f.mean_cells, 1.5, 1e-9) << dim_name(f.dim) << " " << f.id;
+    EXPECT_TRUE(std::abs(f.where.x()) < 1e-12 || std::abs(f.where.x() - 4.0) < 1e-12);
+    if (f.dim == Dim::Surface) {
+      ++surfaces;
+      for (const Triangle& t : b.surfaces[static_cast<std::size_t>(f.id)].triangles)
+        for (Index p : t) {
+          const double x = b.points[static_cast<std::size_t>(p)].x();
+          EXPECT_TRUE(x == 1.5 || x == 5.5) << "surface " << f.id << " lies across x";
+        }
+    } else {
+      ++curves;
+      EXPECT_EQ(f.dim, Dim::Curve);
+    }
+  }
+  EXPECT_EQ(surfaces, 2);
+  EXPECT_EQ(curves, 8);
+  // Sorted: curves first, then surfaces, each by id.
+  EXPECT_TRUE(std::is_sorted(r.far_entities.begin(), r.far_entities.end(), [](const FarEntity& a, const FarEntity& c) {
+    return std::pair(a.dim, a.id) < std::pair(c.dim, c.id);
+  }));
 }
 
 TEST(VerifyAgainstBRep, ShiftedMeshDoesNotMatch) {
