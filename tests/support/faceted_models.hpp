@@ -6,44 +6,26 @@
 
 #include "hexembed/cad/import.hpp"
 
+#include <array>
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace hexembed::test {
 
-/// A faceted cylinder on the z axis (radius r, height ht, n facets around, its first ring point at
-/// `phase` radians), then turned by `tilt` radians about the x axis: two closed curves without
-/// vertices (its rims) between three surfaces.
-inline BRep faceted_cylinder(double r, double ht, int n, double phase, double tilt = 0.0) {
-  std::vector<Vec3> pts{Vec3(0, 0, 0), Vec3(0, 0, ht)};
-  for (int i = 0; i < n; ++i) {
-    const double a = phase + 2.0 * M_PI * i / n;
-    pts.emplace_back(r * std::cos(a), r * std::sin(a), 0.0);
-    pts.emplace_back(r * std::cos(a), r * std::sin(a), ht);
-  }
-  const double c = std::cos(tilt), s = std::sin(tilt);
-  for (Vec3& p : pts) p = Vec3(p.x(), c * p.y() - s * p.z(), s * p.y() + c * p.z());
-  std::vector<Triangle> tris;
-  for (int i = 0; i < n; ++i) {
-    const Index b0 = 2 + 2 * i, t0 = b0 + 1, b1 = 2 + 2 * ((i + 1) % n), t1 = b1 + 1;
-    tris.push_back({0, b1, b0});
-    tris.push_back({1, t0, t1});
-    tris.push_back({b0, b1, t1});
-    tris.push_back({b0, t1, t0});
-  }
-  return brep_from_triangles(std::move(pts), std::move(tris), {}, "faceted cylinder");
-}
-
-/// A prism: the closed polygon `profile` (y, z; counter-clockwise, convex, so that its end caps are
-/// fans from its centroid) extruded along x from 0 to `width`.
-inline BRep faceted_prism(const std::vector<std::array<double, 2>>& profile, double width) {
+/// The closed polygon `profile` (u, v; counter-clockwise, convex, so that its end caps are fans from
+/// its centroid) extruded along w from 0 to `length`, each point placed in model space by
+/// `place(u, v, w)` (a rigid map, so that the triangles keep their orientation).
+template <class Place>
+BRep faceted_extrusion(const std::vector<std::array<double, 2>>& profile, double length, Place place,
+                       const std::string& name) {
   const auto n = static_cast<Index>(profile.size());
   std::array<double, 2> centre{0.0, 0.0};
   for (const auto& p : profile) centre = {centre[0] + p[0] / n, centre[1] + p[1] / n};
-  std::vector<Vec3> pts{Vec3(0, centre[0], centre[1]), Vec3(width, centre[0], centre[1])};
+  std::vector<Vec3> pts{place(centre[0], centre[1], 0.0), place(centre[0], centre[1], length)};
   for (const auto& p : profile) {
-    pts.emplace_back(0.0, p[0], p[1]);
-    pts.emplace_back(width, p[0], p[1]);
+    pts.push_back(place(p[0], p[1], 0.0));
+    pts.push_back(place(p[0], p[1], length));
   }
   std::vector<Triangle> tris;
   for (Index i = 0; i < n; ++i) {
@@ -53,7 +35,27 @@ inline BRep faceted_prism(const std::vector<std::array<double, 2>>& profile, dou
     tris.push_back({a0, b0, b1});
     tris.push_back({a0, b1, a1});
   }
-  return brep_from_triangles(std::move(pts), std::move(tris), {}, "faceted prism");
+  return brep_from_triangles(std::move(pts), std::move(tris), {}, name);
+}
+
+/// A faceted cylinder on the z axis (radius r, height ht, n facets around, its first ring point at
+/// `phase` radians), then turned by `tilt` radians about the x axis: two closed curves without
+/// vertices (its rims) between three surfaces.
+inline BRep faceted_cylinder(double r, double ht, int n, double phase, double tilt = 0.0) {
+  std::vector<std::array<double, 2>> ring;
+  for (int i = 0; i < n; ++i) {
+    const double a = phase + 2.0 * M_PI * i / n;
+    ring.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  const double c = std::cos(tilt), s = std::sin(tilt);
+  return faceted_extrusion(
+      ring, ht, [&](double u, double v, double w) { return Vec3(u, c * v - s * w, s * v + c * w); }, "faceted cylinder");
+}
+
+/// A prism: the closed polygon `profile` (y, z; counter-clockwise, convex) extruded along x from 0
+/// to `width`.
+inline BRep faceted_prism(const std::vector<std::array<double, 2>>& profile, double width) {
+  return faceted_extrusion(profile, width, [](double u, double v, double w) { return Vec3(w, u, v); }, "faceted prism");
 }
 
 /// The profile of a hinge leaf's end (the shape of netgen's hinge where it failed): a bottom line
