@@ -324,7 +324,7 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
                     {"suggested_cell_size", 0.5 * f.size}});
     report.data()["features_below_cell"] = js;
   }
-  // Entities the mesh follows at more than a cell on average (a chain cutting across a fillet, a
+  // Entities the mesh follows at more than a cell on average (a chain a cell beside its curve, a
   // patch beside its surface): the topology holds, but a matching by geometry, as hexcheck does,
   // would not find them. Named, with a size that would halve their distance in cells at least.
   const std::vector<FarEntity>& far = vr.far_entities;

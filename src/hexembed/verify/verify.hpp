@@ -41,12 +41,6 @@ struct VerifyOptions {
   double max_volume_error = 0.05;
 };
 
-/// The outcome: a list of failures (each one sentence, entities named by their 0-based ids; MSH tags
-/// are id + 1) and figures: hexes, nodes, median_edge (model units), min/mean_scaled_jacobian,
-/// inverted (hexes with scaled Jacobian <= 0), below_0.2, volume (model units cubed), empty_curves,
-/// vertices/curves/surfaces/volumes (mesh topology); with a B-Rep also brep_vertices/brep_curves
-/// (feature ones)/brep_surfaces/brep_volumes, max_surface_node_distance_cells,
-/// max_curve_node_distance_cells, max_vertex_distance_cells (in median hex edges) and volume_ratio.
 /// A B-Rep curve or surface whose mesh entity's owned nodes lie farther from it, on average, than the
 /// matching tolerance: what a matching by geometry (hexcheck's) cannot pair with it. `id` is the
 /// B-Rep entity's; `mean_cells` in median hex edges; `where` (model units) its owned node farthest
@@ -58,6 +52,12 @@ struct FarEntity {
   Vec3 where = Vec3::Zero();
 };
 
+/// The outcome: a list of failures (each one sentence, entities named by their 0-based ids; MSH tags
+/// are id + 1) and figures: hexes, nodes, median_edge (model units), min/mean_scaled_jacobian,
+/// inverted (hexes with scaled Jacobian <= 0), below_0.2, volume (model units cubed), empty_curves,
+/// vertices/curves/surfaces/volumes (mesh topology); with a B-Rep also brep_vertices/brep_curves
+/// (feature ones)/brep_surfaces/brep_volumes, max_surface_node_distance_cells,
+/// max_curve_node_distance_cells, max_vertex_distance_cells (in median hex edges) and volume_ratio.
 struct VerifyReport {
   std::vector<std::string> failures;
   std::map<std::string, double> figures;  ///< hexes, nodes, min_scaled_jacobian, ...
