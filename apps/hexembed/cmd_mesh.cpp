@@ -445,9 +445,9 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     std::string list;
     constexpr std::size_t kShown = 6;
     for (std::size_t i = 0; i < std::min(far.size(), kShown); ++i)
-      list += fmt::format("{}{} {} ({:.2f} cells, farthest at ({:.4g}, {:.4g}, {:.4g}): --cell-size {:.3g})", i ? "; " : "",
-                          dim_name(far[i].dim), far[i].id, far[i].mean_cells, far[i].where.x(), far[i].where.y(),
-                          far[i].where.z(), far_size(far[i]));
+      list += fmt::format("{}{} {} ({:.2f} cells, farthest at ({:.4g}, {:.4g}, {:.4g}): --cell-size {:.3g})",
+                          i ? "; " : "", dim_name(far[i].dim), far[i].id, far[i].mean_cells, far[i].where.x(),
+                          far[i].where.y(), far[i].where.z(), far_size(far[i]));
     say(common, fmt::format("hexembed: warning: {} {} more than a cell from {} geometry on average: {}{}", far.size(),
                             far.size() == 1 ? "entity lies" : "entities lie", far.size() == 1 ? "its" : "their", list,
                             far.size() > kShown ? fmt::format("; {} more in the report", far.size() - kShown) : ""));

@@ -49,13 +49,15 @@ inline BRep faceted_cylinder(double r, double ht, int n, double phase, double ti
   }
   const double c = std::cos(tilt), s = std::sin(tilt);
   return faceted_extrusion(
-      ring, ht, [&](double u, double v, double w) { return Vec3(u, c * v - s * w, s * v + c * w); }, "faceted cylinder");
+      ring, ht, [&](double u, double v, double w) { return Vec3(u, c * v - s * w, s * v + c * w); },
+      "faceted cylinder");
 }
 
 /// A prism: the closed polygon `profile` (y, z; counter-clockwise, convex) extruded along x from 0
 /// to `width`.
 inline BRep faceted_prism(const std::vector<std::array<double, 2>>& profile, double width) {
-  return faceted_extrusion(profile, width, [](double u, double v, double w) { return Vec3(w, u, v); }, "faceted prism");
+  return faceted_extrusion(
+      profile, width, [](double u, double v, double w) { return Vec3(w, u, v); }, "faceted prism");
 }
 
 /// The profile of a hinge leaf's end (the shape of netgen's hinge where it failed): a bottom line

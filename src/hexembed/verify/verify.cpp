@@ -951,7 +951,8 @@ class BRepChecker {
         }
         worst = std::max(worst, d[far]);
         const double mean = sum / static_cast<double>(d.size());
-        if (mean > tol_) rep_.far_entities.push_back({dim == 1 ? Dim::Curve : Dim::Surface, ct, mean / f_.h, node(nodes[far])});
+        if (mean > tol_)
+          rep_.far_entities.push_back({dim == 1 ? Dim::Curve : Dim::Surface, ct, mean / f_.h, node(nodes[far])});
       }
       return worst;
     };

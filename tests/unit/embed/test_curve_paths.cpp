@@ -139,27 +139,29 @@ TEST(CurvePaths, ClosedCurvesWithoutVerticesCloseAfterAWholeTurn) {
   const double r = 1.3;
   const int n = 36;
   for (const double tilt : {0.0, 0.5})
-  for (const double h : {0.25, 0.5})
-  for (int k = 0; k < 12; ++k) {
-    const double phase = (2.0 * M_PI / n) * k / 12.0;
-    auto s = stage_brep(test::faceted_cylinder(r, 0.8, n, phase, tilt), h, true);
-    ASSERT_EQ(s->brep.num_vertices(), 0);
-    ASSERT_EQ(s->brep.num_curves(), 2);
-    ASSERT_TRUE(s->report.ok()) << "tilt " << tilt << ", cell " << h << ", phase step " << k << ": " << s->report.failures.front().reason;
-    for (CurveId c = 0; c < 2; ++c) {
-      const CurvePath& p = s->curves.paths[static_cast<std::size_t>(c)];
-      ASSERT_FALSE(p.empty());
-      EXPECT_EQ(p.nodes.front(), p.nodes.back()) << "a cycle";
-      // A staircase around a circle has about 8 r / h edges; a loop that closed early has 4.
-      EXPECT_GE(static_cast<double>(p.edges.size()), 6.0 * r / h) << "tilt " << tilt << ", cell " << h << ", phase step " << k << ", curve " << c;
-      std::set<GridIndex> seen(p.nodes.begin() + 1, p.nodes.end());
-      EXPECT_EQ(seen.size(), p.nodes.size() - 1) << "simple";
-      for (GridIndex e : p.edges) {
-        int first = 0, count = 0;
-        EXPECT_TRUE(boundary_run(*s->emb, e, 0, &first, &count)) << "phase step " << k << ": on the boundary";
+    for (const double h : {0.25, 0.5})
+      for (int k = 0; k < 12; ++k) {
+        const double phase = (2.0 * M_PI / n) * k / 12.0;
+        auto s = stage_brep(test::faceted_cylinder(r, 0.8, n, phase, tilt), h, true);
+        ASSERT_EQ(s->brep.num_vertices(), 0);
+        ASSERT_EQ(s->brep.num_curves(), 2);
+        ASSERT_TRUE(s->report.ok()) << "tilt " << tilt << ", cell " << h << ", phase step " << k << ": "
+                                    << s->report.failures.front().reason;
+        for (CurveId c = 0; c < 2; ++c) {
+          const CurvePath& p = s->curves.paths[static_cast<std::size_t>(c)];
+          ASSERT_FALSE(p.empty());
+          EXPECT_EQ(p.nodes.front(), p.nodes.back()) << "a cycle";
+          // A staircase around a circle has about 8 r / h edges; a loop that closed early has 4.
+          EXPECT_GE(static_cast<double>(p.edges.size()), 6.0 * r / h)
+              << "tilt " << tilt << ", cell " << h << ", phase step " << k << ", curve " << c;
+          std::set<GridIndex> seen(p.nodes.begin() + 1, p.nodes.end());
+          EXPECT_EQ(seen.size(), p.nodes.size() - 1) << "simple";
+          for (GridIndex e : p.edges) {
+            int first = 0, count = 0;
+            EXPECT_TRUE(boundary_run(*s->emb, e, 0, &first, &count)) << "phase step " << k << ": on the boundary";
+          }
+          for (GridIndex nd : p.nodes)
+            EXPECT_LT(s->query->closest_on_curve(c, s->grid.node_position(nd)).distance, 1.75 * h + 1e-9);
+        }
       }
-      for (GridIndex nd : p.nodes)
-        EXPECT_LT(s->query->closest_on_curve(c, s->grid.node_position(nd)).distance, 1.75 * h + 1e-9);
-    }
-  }
 }
