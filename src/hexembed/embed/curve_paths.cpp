@@ -13,6 +13,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <queue>
 #include <set>
 #include <unordered_map>
@@ -107,10 +108,12 @@ std::vector<int> owned_dirs(const Grid& grid, const Embedding& emb, GridIndex n,
 }
 
 /// The search: shortest path over (node, incoming direction) states from `source` to `target`.
-/// Returns the node sequence source..target (empty when none).
+/// Returns the node sequence source..target (empty when none); then `stuck` (optional) gets the
+/// point of the curve (model units) nearest the node the search got farthest along the curve to.
 std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoints& ends,
                               const std::unordered_set<GridIndex>& blocked, double tube, bool closed_no_vertex,
-                              const std::function<bool(GridIndex)>& edge_allowed, const CurvePathOptions& o) {
+                              const std::function<bool(GridIndex)>& edge_allowed, const CurvePathOptions& o,
+                              Vec3* stuck = nullptr) {
   const double h = grid.spacing();
   const double len = field.length();
   // Progress along the curve. A vertex-less closed curve starts and ends at one node; its arc
@@ -135,6 +138,8 @@ std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoin
   pq.emplace(0.0, k0);
   Key best_end = -1;
   double best_cost = std::numeric_limits<double>::infinity();
+  GridIndex farthest = ends.source;  // the expanded node farthest along the curve
+  double farthest_s = -1.0;
   std::size_t expanded = 0;
   const std::size_t max_expanded = 4'000'000;
   while (!pq.empty()) {
@@ -145,6 +150,7 @@ std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoin
     const GridIndex n = k / 8;
     const int din = static_cast<int>(k % 8);
     const double s_here = progress(n);
+    if (s_here > farthest_s) farthest_s = s_here, farthest = n;
     // Reaching the target: add the turn into the fixed end edge.
     if (n == ends.target && k != k0) {
       const double total = cost + ((ends.end_dir >= 0 && ends.end_dir != din) ? o.turn_weight : 0.0);
@@ -186,7 +192,10 @@ std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoin
     }
   }
   std::vector<GridIndex> nodes;
-  if (best_end < 0) return nodes;
+  if (best_end < 0) {
+    if (stuck) *stuck = field.node(farthest).point;
+    return nodes;
+  }
   for (Key k = best_end;; k = parent.at(k)) {
     nodes.push_back(k / 8);
     if (k == k0) break;
@@ -340,12 +349,16 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
   std::unordered_set<GridIndex> blocked;  // nodes of vertices and of curve paths (collision-free)
   for (GridIndex n : vnode)
     if (n != kNoGrid) blocked.insert(n);
+  // Where each curve's last failed search got stuck (model units); failures elsewhere name the
+  // curve's middle point.
+  std::vector<std::optional<Vec3>> stuck_at(static_cast<std::size_t>(brep.num_curves()));
   auto fail = [&](CurveId c, const std::string& kind, const std::string& reason) {
     const Curve& cv = brep.curves[static_cast<std::size_t>(c)];
     EntityDiagnostic d;
     d.entity = {Dim::Curve, c};
     d.kind = kind;
-    d.where = brep.points[static_cast<std::size_t>(cv.points[cv.points.size() / 2])];
+    const auto& stuck = stuck_at[static_cast<std::size_t>(c)];
+    d.where = stuck ? *stuck : brep.points[static_cast<std::size_t>(cv.points[cv.points.size() / 2])];
     d.reason = reason;
     d.suggested_cell_size = 0.5 * h;
     report.failures.push_back(d);
@@ -442,8 +455,12 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
       mine.erase(e.source);
       mine.erase(e.target);
       const std::function<bool(GridIndex)> allowed = chain_edge_rule(brep, embedding, c, options.on_boundary);
-      const std::vector<GridIndex> mid = search(grid, field, e, mine, tube, closed_no_vertex, allowed, options);
-      if (mid.empty()) return false;
+      Vec3 stuck = Vec3::Zero();
+      const std::vector<GridIndex> mid = search(grid, field, e, mine, tube, closed_no_vertex, allowed, options, &stuck);
+      if (mid.empty()) {
+        stuck_at[static_cast<std::size_t>(c)] = stuck;
+        return false;
+      }
       path.nodes.push_back(e.start_node);
       path.nodes.insert(path.nodes.end(), mid.begin(), mid.end());
       if (!closed_no_vertex) path.nodes.push_back(e.end_node);

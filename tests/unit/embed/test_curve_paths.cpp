@@ -165,3 +165,18 @@ TEST(CurvePaths, ClosedCurvesWithoutVerticesCloseAfterAWholeTurn) {
         }
       }
 }
+
+// A curve the search cannot route is reported where the search got farthest along it: a point on
+// the curve, not its middle. A tilted cylinder 1.3 cells thick at a cell of 0.6 blocks a rim.
+TEST(CurvePaths, BlockedCurveIsReportedWhereTheSearchStopped) {
+  auto s = stage_brep(test::faceted_cylinder(1.3, 0.8, 36, 0.0, 0.5), 0.6, true);
+  int blocked = 0;
+  for (const EntityDiagnostic& f : s->report.failures) {
+    if (f.kind != "blocked path") continue;
+    ++blocked;
+    ASSERT_EQ(f.entity.dim, Dim::Curve);
+    EXPECT_LT(s->query->closest_on_curve(f.entity.id, f.where).distance, 1e-9) << "curve " << f.entity.id;
+    EXPECT_NEAR(f.suggested_cell_size, 0.3, 1e-12);
+  }
+  EXPECT_GE(blocked, 1);
+}
