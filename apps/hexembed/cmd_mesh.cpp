@@ -63,6 +63,17 @@ std::vector<Vec3> used_points(const BRep& brep) {
 }
 
 /// True for the formats OpenCASCADE reads (which can be re-tessellated).
+/// The first 6 of `items`, each as `item` writes it, joined by "; ", and how many more the report
+/// holds (the warnings' entity lists).
+template <class T, class F>
+std::string shown_list(const std::vector<T>& items, F item) {
+  constexpr std::size_t kShown = 6;
+  std::string list;
+  for (std::size_t i = 0; i < std::min(items.size(), kShown); ++i) list += (i ? "; " : "") + item(items[i]);
+  if (items.size() > kShown) list += fmt::format("; {} more in the report", items.size() - kShown);
+  return list;
+}
+
 bool is_cad_file(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
@@ -430,27 +441,21 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     for (const auto& n : cr->project.notes) say(common, "hexembed: note: " + n);
   }
   if (!small.empty()) {
-    std::string list;
-    constexpr std::size_t kShown = 6;
-    for (std::size_t i = 0; i < std::min(small.size(), kShown); ++i)
-      list += fmt::format("{}{} {} ({}, {:.3g}: --cell-size {:.3g})", i ? "; " : "", dim_name(small[i].a.dim),
-                          small[i].a.id, small[i].kind, small[i].size, 0.5 * small[i].size);
-    say(common,
-        fmt::format("hexembed: warning: {} entities have features smaller than the cell ({:.4g}); their shape is "
-                    "not resolved: {}{}",
-                    small.size(), grid.spacing(), list,
-                    small.size() > kShown ? fmt::format("; {} more in the report", small.size() - kShown) : ""));
+    const std::string list = shown_list(small, [](const FeatureSize& f) {
+      return fmt::format("{} {} ({}, {:.3g}: --cell-size {:.3g})", dim_name(f.a.dim), f.a.id, f.kind, f.size,
+                         0.5 * f.size);
+    });
+    say(common, fmt::format("hexembed: warning: {} entities have features smaller than the cell ({:.4g}); their shape "
+                            "is not resolved: {}",
+                            small.size(), grid.spacing(), list));
   }
   if (!far.empty()) {
-    std::string list;
-    constexpr std::size_t kShown = 6;
-    for (std::size_t i = 0; i < std::min(far.size(), kShown); ++i)
-      list += fmt::format("{}{} {} ({:.2f} cells, farthest at ({:.4g}, {:.4g}, {:.4g}): --cell-size {:.3g})",
-                          i ? "; " : "", dim_name(far[i].dim), far[i].id, far[i].mean_cells, far[i].where.x(),
-                          far[i].where.y(), far[i].where.z(), far_size(far[i]));
-    say(common, fmt::format("hexembed: warning: {} {} more than a cell from {} geometry on average: {}{}", far.size(),
-                            far.size() == 1 ? "entity lies" : "entities lie", far.size() == 1 ? "its" : "their", list,
-                            far.size() > kShown ? fmt::format("; {} more in the report", far.size() - kShown) : ""));
+    const std::string list = shown_list(far, [&](const FarEntity& f) {
+      return fmt::format("{} {} ({:.2f} cells, farthest at ({:.4g}, {:.4g}, {:.4g}): --cell-size {:.3g})",
+                         dim_name(f.dim), f.id, f.mean_cells, f.where.x(), f.where.y(), f.where.z(), far_size(f));
+    });
+    say(common, fmt::format("hexembed: warning: {} {} more than a cell from {} geometry on average: {}", far.size(),
+                            far.size() == 1 ? "entity lies" : "entities lie", far.size() == 1 ? "its" : "their", list));
   }
   say(common,
       fmt::format("hexembed: scaled Jacobian min {:.3f} mean {:.3f}; condition max {:.3g}; edge ratio max {:.3g}",

@@ -107,6 +107,16 @@ std::vector<int> owned_dirs(const Grid& grid, const Embedding& emb, GridIndex n,
   return out;
 }
 
+/// The cost of the chain taking the grid edge from node n in direction d, before any turn:
+/// 1 + distance_weight (d/h)^2 + alignment_weight (1 - V_M . V_G), with d the distance of the
+/// edge's midpoint from the curve and V_G the curve's tangent there (eq. 1's terms).
+double edge_cost(const Grid& grid, CurveField& field, GridIndex n, int d, const CurvePathOptions& o) {
+  const CurvePoint& pe = field.edge(edge_towards(grid, n, d));
+  const double align = dir_vector(d).dot(field.tangent_in_grid(pe));  // V_M . V_G of eq. 1
+  const double dn = pe.distance / grid.spacing();
+  return 1.0 + o.distance_weight * dn * dn + o.alignment_weight * (1.0 - align);
+}
+
 /// The search: shortest path over (node, incoming direction) states from `source` to `target`.
 /// Returns the node sequence source..target (empty when none); then `stuck` (optional) gets the
 /// point of the curve (model units) nearest the node the search got farthest along the curve to.
@@ -174,13 +184,8 @@ std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoin
       // the step onto a closed curve's start node closes the turn.
       const double ds = (closed_no_vertex && is_target ? len : progress(m)) - s_here;
       if (ds < -0.75 * h || ds > 3.0 * h) continue;
-      const GridIndex e = edge_towards(grid, n, d);
-      if (edge_allowed && !edge_allowed(e)) continue;
-      const CurvePoint& pe = field.edge(e);
-      const double align = dir_vector(d).dot(field.tangent_in_grid(pe));  // V_M . V_G of eq. 1
-      const double dn = pe.distance / h;
-      const double c = 1.0 + o.distance_weight * dn * dn + o.alignment_weight * (1.0 - align) +
-                       (din < 6 && d != din ? o.turn_weight : 0.0);
+      if (edge_allowed && !edge_allowed(edge_towards(grid, n, d))) continue;
+      const double c = edge_cost(grid, field, n, d, o) + (din < 6 && d != din ? o.turn_weight : 0.0);
       const Key km = key(m, d);
       const double nc = cost + c;
       auto it = dist.find(km);
@@ -277,7 +282,8 @@ std::function<bool(GridIndex)> chain_edge_rule(const BRep& brep, const Embedding
 /// search, which counts arc length from n0, goes once around.
 /// First tried: the node nearest the first point, leaving along the grid direction that best
 /// matches the curve there (eq. 1's V_M . V_G); when that edge is not usable, the best of the edges
-/// at the 27 nodes around it by the search's own edge cost. Fills `e`; false when none is usable.
+/// at the 27 nodes around it by the search's own `edge_cost` plus the distance term of n0.
+/// Fills `e`; false when none is usable.
 bool closed_curve_start(const BRepQuery& query, const Embedding& embedding, CurveId c,
                         const std::unordered_set<GridIndex>& blocked, const CurvePathOptions& o, Endpoints& e) {
   const BRep& brep = query.brep();
@@ -318,10 +324,8 @@ bool closed_curve_start(const BRepQuery& query, const Embedding& embedding, Curv
     const GridIndex n0 = grid.node_id(q);
     for (int d = 0; d < 6; ++d) {
       if (!usable(n0, d)) continue;
-      const CurvePoint& pe = field.edge(edge_towards(grid, n0, d));
-      const double dn0 = field.node(n0).distance / h, de = pe.distance / h;
-      const double cost = o.distance_weight * (dn0 * dn0 + de * de) +
-                          o.alignment_weight * (1.0 - dir_vector(d).dot(field.tangent_in_grid(pe)));
+      const double dn0 = field.node(n0).distance / h;  // n0 is the chain's node too
+      const double cost = o.distance_weight * dn0 * dn0 + edge_cost(grid, field, n0, d, o);
       const std::tuple<double, GridIndex, int> key{cost, n0, d};
       if (key < pick) pick = key;
     }
