@@ -80,6 +80,13 @@ bool is_cad_file(const std::string& path) {
   return ext == ".step" || ext == ".stp" || ext == ".iges" || ext == ".igs" || ext == ".brep" || ext == ".brp";
 }
 
+/// The verifier's options for meshes from the embedding: mesh entity i is B-Rep entity i.
+VerifyOptions base_verify_options() {
+  VerifyOptions vo;
+  vo.match_by_geometry = false;
+  return vo;
+}
+
 /// One run of steps 3-6 on one grid placement.
 struct Attempt {
   std::optional<Grid> grid;
@@ -90,11 +97,13 @@ struct Attempt {
   MeshQuality quality;
   bool centred = false;
   bool ok = false;  ///< embedded (or a baseline), equivalent and, when completed, no inverted hex
+  /// Entities the mesh follows at more than a cell or overhangs (VerifyReport::far_entities and
+  /// ::overhangs): a valid mesh with none lies on its geometry everywhere.
+  [[nodiscard]] std::size_t off_geometry() const { return vr.far_entities.size() + vr.overhangs.size(); }
 };
 
-Attempt run_attempt(const MeshCommand& cmd, const CommonOptions& common, const BRep& brep, const BRepQuery& query,
-                    const ImportOptions& io, Grid grid_in, bool centred, bool baseline, ProgressBar& bar,
-                    RunReport& report, std::optional<BRep>& fine, bool& fine_tried) {
+Attempt run_base(const MeshCommand& cmd, const BRep& brep, const BRepQuery& query, Grid grid_in, bool centred,
+                 bool baseline, ProgressBar& bar, RunReport& report) {
   Attempt at;
   at.centred = centred;
   at.grid = std::move(grid_in);
@@ -127,42 +136,44 @@ Attempt run_attempt(const MeshCommand& cmd, const CommonOptions& common, const B
 
   // Step 5: verify topological equivalence of the base mesh, independently of how it was made.
   report.begin("verify");
-  VerifyOptions vo;
-  vo.match_by_geometry = false;
-  at.vr = verify_against_brep(at.mesh, brep, query, vo);
-
-  // Step 6: completion (final stage) of a base mesh that is topologically equivalent: sheets,
-  // projection onto a tessellation fine enough for it (re-tessellated once when the first was
-  // coarse), smoothing and untangling; the result verified again.
-  if (cmd.stage == "final" && at.er.ok() && at.vr.ok()) {
-    report.begin("complete");
-    const double want = 0.02 * grid.spacing();
-    if (!fine_tried && is_cad_file(cmd.input) && cmd.deflection <= 0 && brep.info.tessellation_deflection > want) {
-      fine_tried = true;
-      ImportOptions fo = io;
-      fo.deflection = want;
-      fine = import_model(cmd.input, fo);
-      if (fine->num_vertices() != brep.num_vertices() || fine->num_curves() != brep.num_curves() ||
-          fine->num_surfaces() != brep.num_surfaces()) {
-        say(common, "hexembed: note: the finer tessellation has other entities; projecting onto the first one");
-        fine.reset();
-      }
-    }
-    const BRep& target = fine ? *fine : brep;
-    const BRepQuery target_query(target);
-    CompleteOptions co;
-    co.pillow = cmd.pillow == "none"       ? PillowMode::None
-                : cmd.pillow == "surfaces" ? PillowMode::Surfaces
-                                           : PillowMode::Curves;
-    co.smooth.min_quality = cmd.min_quality;
-    co.smooth.max_iterations = cmd.max_iterations;
-    co.progress = bar.hook();
-    at.cr = complete_mesh(target_query, at.mesh, co);
-    at.vr = verify_against_brep(at.mesh, brep, query, vo);
-  }
+  at.vr = verify_against_brep(at.mesh, brep, query, base_verify_options());
   at.quality = measure_quality(at.mesh);
-  at.ok = (baseline || (at.er.ok() && at.vr.ok())) && !(at.cr && at.quality.inverted > 0);
+  at.ok = baseline || (at.er.ok() && at.vr.ok());
   return at;
+}
+
+/// Step 6: completion (final stage) of a valid base mesh: sheets, projection onto a tessellation
+/// fine enough for it (re-tessellated once when the first was coarse), smoothing and untangling;
+/// the result verified again. `at.ok` then also asks for no inverted hex.
+void complete_attempt(Attempt& at, const MeshCommand& cmd, const CommonOptions& common, const BRep& brep,
+                      const BRepQuery& query, const ImportOptions& io, bool baseline, ProgressBar& bar,
+                      RunReport& report, std::optional<BRep>& fine, bool& fine_tried) {
+  report.begin("complete");
+  const double want = 0.02 * at.grid->spacing();
+  if (!fine_tried && is_cad_file(cmd.input) && cmd.deflection <= 0 && brep.info.tessellation_deflection > want) {
+    fine_tried = true;
+    ImportOptions fo = io;
+    fo.deflection = want;
+    fine = import_model(cmd.input, fo);
+    if (fine->num_vertices() != brep.num_vertices() || fine->num_curves() != brep.num_curves() ||
+        fine->num_surfaces() != brep.num_surfaces()) {
+      say(common, "hexembed: note: the finer tessellation has other entities; projecting onto the first one");
+      fine.reset();
+    }
+  }
+  const BRep& target = fine ? *fine : brep;
+  const BRepQuery target_query(target);
+  CompleteOptions co;
+  co.pillow = cmd.pillow == "none"       ? PillowMode::None
+              : cmd.pillow == "surfaces" ? PillowMode::Surfaces
+                                         : PillowMode::Curves;
+  co.smooth.min_quality = cmd.min_quality;
+  co.smooth.max_iterations = cmd.max_iterations;
+  co.progress = bar.hook();
+  at.cr = complete_mesh(target_query, at.mesh, co);
+  at.vr = verify_against_brep(at.mesh, brep, query, base_verify_options());
+  at.quality = measure_quality(at.mesh);
+  at.ok = (baseline || (at.er.ok() && at.vr.ok())) && at.quality.inverted == 0;
 }
 
 }  // namespace
@@ -249,24 +260,63 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   if (placements.size() > 2)
     for (Vec3& p : placements[2].plane_points)
       p += first_grid.transform().vector_to_model(Vec3::Constant(0.25 * first_grid.spacing()));
-  for (std::size_t pi = 0; pi < placements.size(); ++pi) {
+  // A is better than B: valid beats invalid, an embedding beats a failed one, and among valid
+  // meshes fewer entities off their geometry (ties: the earlier placement).
+  auto better = [](const Attempt& a, const Attempt& b) {
+    if (a.ok != b.ok) return a.ok;
+    if (a.er.ok() != b.er.ok()) return a.er.ok();
+    return a.ok && a.off_geometry() < b.off_geometry();
+  };
+  static constexpr const char* kPlacement[] = {"through the vertices", "centred on the box",
+                                               "a quarter cell off the vertices", "through the box's centre"};
+  // Placements are compared by the entities off their geometry only where the cell resolves every
+  // feature: below that such entities are expected (the features-below-cell warning names them),
+  // and another placement trades some for others.
+  const bool compare_geometry = !baseline && features_below(stats, first_grid.spacing()).empty();
+  std::vector<Attempt> valid;  // valid base meshes not completed yet, in placement order
+  std::optional<Attempt> best_failure;
+  auto keep_failure = [&](Attempt&& at) {
+    if (!best_failure || better(at, *best_failure)) best_failure = std::move(at);
+  };
+  for (std::size_t pi = 0; pi < placements.size() && !chosen; ++pi) {
     if (cmd.placement >= 0 && static_cast<int>(pi) != cmd.placement) continue;
-    Attempt at = run_attempt(cmd, common, brep, query, io,
-                             pi == 0 ? first_grid : make_grid(grid_points, grid_normals, placements[pi]),
-                             placements[pi].plane_points.empty(), baseline, bar, report, fine, fine_tried);
-    const bool better = !chosen || (at.ok && !chosen->ok) || (at.er.ok() && !chosen->er.ok());
-    if (better) chosen = std::move(at);
-    if (chosen->ok) break;
+    const bool last = pi + 1 == placements.size() || cmd.placement >= 0;
+    Attempt at = run_base(cmd, brep, query, pi == 0 ? first_grid : make_grid(grid_points, grid_normals, placements[pi]),
+                          placements[pi].plane_points.empty(), baseline, bar, report);
     // A vertex of valence above 6 fails on every placement: no point in trying others.
-    if (std::any_of(chosen->er.failures.begin(), chosen->er.failures.end(),
-                    [](const EntityDiagnostic& d) { return d.kind == "valence"; }))
-      break;
-    static constexpr const char* kPlacement[] = {"through the vertices", "centred on the box",
-                                                 "a quarter cell off the vertices", "through the box's centre"};
-    if (pi + 1 < placements.size() && cmd.placement < 0)
-      say(common, fmt::format("hexembed: note: the grid {} did not give a valid mesh; trying the grid {}",
-                              kPlacement[pi], kPlacement[pi + 1]));
+    const bool hopeless = std::any_of(at.er.failures.begin(), at.er.failures.end(),
+                                      [](const EntityDiagnostic& d) { return d.kind == "valence"; });
+    const bool clean = at.ok && (at.off_geometry() == 0 || !compare_geometry);
+    if (!last && !hopeless && !clean)
+      say(common, at.ok ? fmt::format("hexembed: note: on the grid {} {} entities lie off their geometry (far from "
+                                      "it or overhanging a half-turn arc or surface); trying the grid {}",
+                                      kPlacement[pi], at.off_geometry(), kPlacement[pi + 1])
+                        : fmt::format("hexembed: note: the grid {} did not give a valid mesh; trying the grid {}",
+                                      kPlacement[pi], kPlacement[pi + 1]));
+    if (at.ok)
+      valid.push_back(std::move(at));
+    else
+      keep_failure(std::move(at));
+    if (hopeless) break;
+    if (!clean && !last) continue;
+    // The valid base meshes so far, least off their geometry first: completed (final stage) until
+    // one has no inverted hex, else the scan goes on with the next placement.
+    if (compare_geometry)
+      std::stable_sort(valid.begin(), valid.end(),
+                       [](const Attempt& x, const Attempt& y) { return x.off_geometry() < y.off_geometry(); });
+    for (Attempt& v : valid) {
+      if (cmd.stage == "final" && v.er.ok() && v.vr.ok())
+        complete_attempt(v, cmd, common, brep, query, io, baseline, bar, report, fine, fine_tried);
+      if (v.ok) {
+        chosen = std::move(v);
+        break;
+      }
+      if (!last) say(common, "hexembed: note: hexes stayed inverted after completion on that grid; trying another");
+      keep_failure(std::move(v));
+    }
+    valid.clear();
   }
+  if (!chosen) chosen = std::move(best_failure);
   bar.finish();
   const Grid& grid = *chosen->grid;
   const EmbedReport& er = chosen->er;
@@ -313,6 +363,7 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
                              {"lines", mesh.lines.size()}};
   report.data()["verify"] = {{"ok", vr.ok()}, {"failures", vr.failures}, {"figures", vr.figures}};
   std::vector<nlohmann::json> diags;
+  diags.reserve(diagnostics.size());
   for (const auto& d : diagnostics)
     diags.push_back({{"entity", fmt::format("{} {}", dim_name(d.entity.dim), d.entity.id)},
                      {"kind", d.kind},
@@ -327,6 +378,7 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   const std::vector<FeatureSize> small = features_below(stats, grid.spacing());
   {
     std::vector<nlohmann::json> js;
+    js.reserve(small.size());
     for (const FeatureSize& f : small)
       js.push_back({{"entity", fmt::format("{} {}", dim_name(f.a.dim), f.a.id)},
                     {"kind", f.kind},
@@ -342,12 +394,20 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   auto far_size = [&](const FarEntity& f) { return 0.5 * grid.spacing() / std::max(1.0, f.mean_cells); };
   {
     std::vector<nlohmann::json> js;
+    js.reserve(far.size());
     for (const FarEntity& f : far)
       js.push_back({{"entity", fmt::format("{} {}", dim_name(f.dim), f.id)},
                     {"mean_distance_cells", f.mean_cells},
                     {"where", {f.where.x(), f.where.y(), f.where.z()}},
                     {"suggested_cell_size", far_size(f)}});
     report.data()["far_from_geometry"] = js;
+    js.clear();
+    js.reserve(vr.overhangs.size());
+    for (const FarEntity& f : vr.overhangs)
+      js.push_back({{"entity", fmt::format("{} {}", dim_name(f.dim), f.id)},
+                    {"pessimistic_mean_distance_cells", f.mean_cells},
+                    {"where", {f.where.x(), f.where.y(), f.where.z()}}});
+    report.data()["overhanging_geometry"] = js;
   }
   report.data()["quality"] = {
       {"min_scaled_jacobian", quality.min_scaled_jacobian},
@@ -361,6 +421,7 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
       inverted ? inverted_regions(mesh, quality.scaled_jacobian) : std::vector<InvertedRegion>{};
   {
     std::vector<nlohmann::json> js;
+    js.reserve(regions.size());
     for (const InvertedRegion& g : regions)
       js.push_back({{"volume", g.volume},
                     {"hexes", g.hexes},
@@ -456,6 +517,16 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     });
     say(common, fmt::format("hexembed: warning: {} {} more than a cell from {} geometry on average: {}", far.size(),
                             far.size() == 1 ? "entity lies" : "entities lie", far.size() == 1 ? "its" : "their", list));
+  }
+  if (!vr.overhangs.empty()) {
+    const std::string list = shown_list(vr.overhangs, [](const FarEntity& f) {
+      return fmt::format("{} {} ({:.2f} cells, first at ({:.4g}, {:.4g}, {:.4g}))", dim_name(f.dim), f.id, f.mean_cells,
+                         f.where.x(), f.where.y(), f.where.z());
+    });
+    say(common, fmt::format("hexembed: warning: {} half-turn {} overhung past {} bounds, where a projection onto the "
+                            "trimmed geometry can land on its far side (mean counting those nodes at the far side): {}",
+                            vr.overhangs.size(), vr.overhangs.size() == 1 ? "entity is" : "entities are",
+                            vr.overhangs.size() == 1 ? "its" : "their", list));
   }
   say(common,
       fmt::format("hexembed: scaled Jacobian min {:.3f} mean {:.3f}; condition max {:.3g}; edge ratio max {:.3g}",

@@ -177,3 +177,38 @@ INSTANTIATE_TEST_SUITE_P(Visible, VisibleTriangleMesh,
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return n;
                          });
+
+// Visible CAD parts at the resolution the tool picks itself, made by the hexembed command (base
+// stage) and judged by hexcheck against the CAD model. gmsh_Angled and nist_ftc_09 have half
+// cylinders and split circles, past whose bounds hexcheck's projection lands on the far side:
+// they pass since straight rims are walked in front of half-turn surfaces and half circles are not
+// left with both ends behind (docs/embedding.md); no mesh here is left overhanging one. mambo
+// and nist_ftc_10 (0.5 and 2 million hexes) are left to scripts/acceptance.sh for hexcheck's time.
+class VisibleCad : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(VisibleCad, BaseMeshPassesHexcheckAtTheDefaultResolution) {
+  const std::string& name = GetParam();
+  const fs::path model = test::shared_model("visible/" + name);
+  if (model.empty()) GTEST_SKIP() << "../shared/models/visible/" << name << " absent";
+  if (!test::have_python_oracles()) GTEST_SKIP() << "/usr/bin/python3 lacks gmsh/numpy/scipy for hexcheck.py";
+  const std::string exe = std::string(HEXEMBED_BINARY_DIR) + "/hexembed";
+  const fs::path msh = test::temp_dir("corpus_cad") / (model.stem().string() + ".msh");
+  std::string log;
+  ASSERT_EQ(test::run_command(exe + " mesh " + model.string() + " --stage base -o " + msh.string() + " 2>&1", &log), 0)
+      << log;
+  std::string out;
+  EXPECT_EQ(test::run_hexcheck(msh, model, "", &out), 0) << out;
+  EXPECT_NE(out.find("PASS"), std::string::npos) << out;
+  EXPECT_EQ(log.find("overhung past"), std::string::npos) << name << ": " << log;
+  EXPECT_EQ(log.find("more than a cell from"), std::string::npos) << name << ": " << log;
+}
+
+INSTANTIATE_TEST_SUITE_P(Visible, VisibleCad,
+                         ::testing::Values("asi_box-corner-cut-fillet.stp", "asi_obstructed-hole.step",
+                                           "nist_ftc_11_asme1_rb.stp", "gmsh_Angled.step", "nist_ftc_09_asme1_rd.stp"),
+                         [](const auto& info) {
+                           std::string n = fs::path(info.param).stem().string();
+                           for (char& ch : n)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n;
+                         });

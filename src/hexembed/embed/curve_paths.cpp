@@ -1,5 +1,7 @@
 #include "hexembed/embed/curve_paths.hpp"
 
+#include "hexembed/brep/half_turn.hpp"
+
 #include "hexembed/brep/finalize.hpp"
 #include "hexembed/embed/surfaces.hpp"
 
@@ -57,10 +59,49 @@ int dir_between(const Grid& grid, GridIndex a, GridIndex b) {
 }
 
 /// Geometry of one curve as the search needs it, with memoised closest-point queries.
+/// Per curve: for a straight curve, the direction past its rim (`rim_outward`, model space) on each
+/// surface it bounds that turns by half a turn (a half cylinder's generator); none for other
+/// curves. A chain node there overhangs the surface, and a projection onto the trimmed surface
+/// from there lands on its far side (docs/embedding.md). Each surface's facets are measured once,
+/// and only for surfaces such a curve bounds.
+std::vector<std::vector<Vec3>> half_turn_rims(const BRep& brep) {
+  std::vector<std::vector<Vec3>> out(static_cast<std::size_t>(brep.num_curves()));
+  std::map<SurfaceId, SurfaceFacets> facets_of;
+  for (CurveId c = 0; c < brep.num_curves(); ++c) {
+    const Curve& cu = brep.curves[static_cast<std::size_t>(c)];
+    if (cu.points.size() != 2 || cu.start == kNone || cu.start == cu.end) continue;
+    const Index pa = cu.points.front(), pb = cu.points.back();
+    for (SurfaceId s : cu.surfaces) {
+      const Surface& su = brep.surfaces[static_cast<std::size_t>(s)];
+      auto it = facets_of.find(s);
+      if (it == facets_of.end()) it = facets_of.emplace(s, surface_facets(brep, s)).first;
+      const SurfaceFacets& facets = it->second;
+      if (!facets.half_turn) continue;
+      for (std::size_t k = 0; k < su.triangles.size(); ++k) {
+        const Triangle& t = su.triangles[k];
+        if (std::count(t.begin(), t.end(), pa) && std::count(t.begin(), t.end(), pb) && !facets.normals[k].isZero()) {
+          out[static_cast<std::size_t>(c)].push_back(rim_outward(brep, su, facets, k, pa, pb));
+          break;
+        }
+      }
+    }
+  }
+  return out;
+}
+
 class CurveField {
  public:
-  CurveField(const BRepQuery& q, const Grid& g, CurveId c) : query_(q), grid_(g), curve_(c) {
+  /// `rims`: the curve's entry of `half_turn_rims` (none: no rim rule).
+  CurveField(const BRepQuery& q, const Grid& g, CurveId c, std::vector<Vec3> rims = {})
+      : query_(q), grid_(g), curve_(c), rims_(std::move(rims)) {
     length_ = curve_length(q.brep(), c);
+  }
+  /// Whether a grid node lies past the rim of a half-turn surface this (straight) curve bounds.
+  bool past_rim(GridIndex n) {
+    if (rims_.empty()) return false;
+    const CurvePoint& p = node(n);
+    const Vec3 off = grid_.transform().to_model(grid_.node_position(n)) - p.point;
+    return std::any_of(rims_.begin(), rims_.end(), [&](const Vec3& w) { return off.dot(w) > 1e-9 * grid_.spacing(); });
   }
   double length() const { return length_; }
   /// Closest point on the curve to a grid-space point (distance in model units = grid units).
@@ -83,6 +124,7 @@ class CurveField {
   const BRepQuery& query_;
   const Grid& grid_;
   CurveId curve_;
+  std::vector<Vec3> rims_;  ///< model space: past the rim of each half-turn surface (rim_outward)
   double length_ = 0;
   std::unordered_map<GridIndex, CurvePoint> nodes_, edges_;
 };
@@ -114,7 +156,9 @@ double edge_cost(const Grid& grid, CurveField& field, GridIndex n, int d, const 
   const CurvePoint& pe = field.edge(edge_towards(grid, n, d));
   const double align = dir_vector(d).dot(field.tangent_in_grid(pe));  // V_M . V_G of eq. 1
   const double dn = pe.distance / grid.spacing();
-  return 1.0 + o.distance_weight * dn * dn + o.alignment_weight * (1.0 - align);
+  const GridIndex m = step(grid, n, d);
+  const double rim = m != kNoGrid && field.past_rim(m) ? o.rim_weight : 0.0;
+  return 1.0 + o.distance_weight * dn * dn + o.alignment_weight * (1.0 - align) + rim;
 }
 
 /// The search: shortest path over (node, incoming direction) states from `source` to `target`.
@@ -345,6 +389,7 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
   EmbedReport report;
   out.paths.assign(static_cast<std::size_t>(brep.num_curves()), {});
   const std::vector<GridIndex> vnode = vertex_nodes(brep, embedding);
+  const std::vector<std::vector<Vec3>> rims = half_turn_rims(brep);
 
   // Step 1: the end edges of every curve (from the vertex stage), reserved before any search so that
   // no curve's path runs through another curve's first or last node.
@@ -454,7 +499,7 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
     if (!closed_no_vertex && e.source == e.end_node) {
       path.nodes = {e.start_node, e.end_node};  // one grid edge
     } else {
-      CurveField field(query, grid, c);
+      CurveField field(query, grid, c, rims[static_cast<std::size_t>(c)]);
       std::unordered_set<GridIndex> mine = blocked;
       mine.erase(e.source);
       mine.erase(e.target);

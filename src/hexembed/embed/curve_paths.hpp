@@ -28,6 +28,11 @@ struct CurvePathOptions {
   double distance_weight = 4.0;   ///< cost of (distance to the curve / h)^2 per edge
   double alignment_weight = 3.0;  ///< cost of (1 - V_M.V_G) per edge (V_G: curve tangent, eq. 1)
   double turn_weight = 0.35;      ///< cost of a direction change (paper: fewer direction changes)
+  /// Cost of entering a node past the rim of a half-turn surface the (straight) curve bounds, per
+  /// edge: more than the distance term's difference between the grid lines a quarter and three
+  /// quarters of a cell from the curve (4 (0.75^2 - 0.25^2) = 2), so that the chain takes the line
+  /// in front of the rim (docs/embedding.md).
+  double rim_weight = 3.0;
   /// Walk only along manifold boundary edges of the cells already labelled (the cells of the
   /// curve's volume around each edge form one run of 1 to 3): the chain then lies on the boundary
   /// that the surface stage splits into surfaces. Off: any grid edge (cells decided afterwards).

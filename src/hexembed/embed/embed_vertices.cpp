@@ -1,5 +1,7 @@
 #include "hexembed/embed/embed_vertices.hpp"
 
+#include "hexembed/brep/half_turn.hpp"
+
 #include "hexembed/core/errors.hpp"
 #include "hexembed/embed/metrics.hpp"
 #include "hexembed/embed/vertex_star_geometry.hpp"
@@ -486,7 +488,7 @@ const CurveEndChoice* VertexEmbedding::find_end(VertexId v, CurveId c, bool at_s
 
 std::vector<Int3> assign_vertex_nodes(const Grid& grid, std::span<const Vec3> points,
                                       std::span<const std::vector<VertexId>> related, int search_radius,
-                                      std::vector<bool>* displaced, std::span<const std::vector<Vec3>> fronts) {
+                                      std::vector<bool>* displaced, std::span<const std::vector<ArcFront>> fronts) {
   const std::size_t n = points.size();
   if (related.size() != n) {
     throw InvalidInput(fmt::format("assign_vertex_nodes: {} relation lists for {} vertices", related.size(), n));
@@ -499,13 +501,24 @@ std::vector<Int3> assign_vertex_nodes(const Grid& grid, std::span<const Vec3> po
   }
   std::vector<Int3> out(n);
   std::vector<bool> moved(n, false);
-  // How many of v's curved curves a node at c lies behind (see `fronts`).
+  // Whether a node at c lies behind the start of v's arc f (see `fronts`).
+  auto is_behind = [&](std::size_t v, const Int3& c, const ArcFront& f) {
+    const double eps = (1e-9 + f.tolerance) * grid.spacing();
+    return (grid.node_position(c) - points[v]).dot(f.direction) < -eps;
+  };
+  // How many of v's curved curves a node at c lies behind.
   auto behind = [&](std::size_t v, const Int3& c) {
     if (fronts.empty()) return 0;
-    const Vec3 off = grid.node_position(c) - points[v];
-    const double eps = 1e-9 * grid.spacing();
     return static_cast<int>(
-        std::count_if(fronts[v].begin(), fronts[v].end(), [&](const Vec3& t) { return off.dot(t) < -eps; }));
+        std::count_if(fronts[v].begin(), fronts[v].end(), [&](const ArcFront& f) { return is_behind(v, c, f); }));
+  };
+  // Per curve, how many of its ends the wanted nodes so far lie behind.
+  std::map<CurveId, int> ends_behind;
+  auto behind_twice = [&](std::size_t v, const Int3& c) {
+    return static_cast<int>(std::count_if(fronts[v].begin(), fronts[v].end(), [&](const ArcFront& f) {
+      auto it = ends_behind.find(f.curve);
+      return f.half_turn && it != ends_behind.end() && it->second > 0 && is_behind(v, c, f);
+    }));
   };
   // Step 1: nearest nodes (in front of the vertex's arcs where given); the closest vertex per node
   // keeps it (order: distance, then id).
@@ -537,14 +550,20 @@ std::vector<Int3> assign_vertex_nodes(const Grid& grid, std::span<const Vec3> po
     want[v] = grid.nearest_node(points[v]);
     if (!fronts.empty() && !fronts[v].empty() && !crowded[v]) {
       const Int3 cell = grid.containing_cell(points[v]);
-      std::pair<int, double> best{behind(v, want[v]), dist2(grid, points[v], want[v])};
+      auto key_of = [&](const Int3& c) {
+        return std::tuple<int, int, double>{behind(v, c), behind_twice(v, c), dist2(grid, points[v], c)};
+      };
+      std::tuple<int, int, double> best = key_of(want[v]);
       for (int o = 0; o < 8; ++o) {
         const Int3 c{cell[0] + (o & 1), cell[1] + ((o >> 1) & 1), cell[2] + ((o >> 2) & 1)};
         if (!grid.node_in_range(c)) continue;
-        const std::pair<int, double> key{behind(v, c), dist2(grid, points[v], c)};
+        const auto key = key_of(c);
         if (key < best) best = key, want[v] = c;
       }
     }
+    if (!fronts.empty())
+      for (const ArcFront& f : fronts[v])
+        if (is_behind(v, want[v], f)) ++ends_behind[f.curve];
     d2[v] = dist2(grid, points[v], want[v]);
   }
   std::vector<std::size_t> order(n);
@@ -652,7 +671,7 @@ EmbedReport embed_vertices(const BRep& brep, const BRepQuery& query, Embedding& 
   // polyline only approximates a smooth curve, arc or B-spline, whose closest point from a node
   // behind the vertex lies past the curve's end; CAD curves keep the rule (docs/embedding.md).
   const bool exact_polylines = !(brep.info.tessellation_deflection > 0.0);
-  std::vector<std::vector<Vec3>> fronts(static_cast<std::size_t>(nv));
+  std::vector<std::vector<ArcFront>> fronts(static_cast<std::size_t>(nv));
   for (CurveId c = 0; c < brep.num_curves(); ++c) {
     const Curve& cu = brep.curves[static_cast<std::size_t>(c)];
     if (cu.start == kNone || is_straight(brep, cu)) continue;
@@ -660,7 +679,10 @@ EmbedReport embed_vertices(const BRep& brep, const BRepQuery& query, Embedding& 
       const VertexId v = at_start ? cu.start : cu.end;
       if (exact_polylines && starts_straight(brep, cu, at_start, 4.0 * h)) continue;  // no arc start at v
       const Vec3 t = xf.vector_to_grid(curve_end_geometry(brep, c, at_start, 0.5 * h).direction);
-      if (t.norm() > 0) fronts[static_cast<std::size_t>(v)].push_back(t.normalized());
+      // Less than half a turn (with 0.1 pi to spare): a quarter cell behind still counts as in front.
+      const bool half_turn = curve_turning(brep, cu) >= 0.9 * M_PI;
+      if (t.norm() > 0)
+        fronts[static_cast<std::size_t>(v)].push_back({t.normalized(), c, half_turn ? 0.0 : 0.25, half_turn});
     }
   }
   std::vector<bool> displaced;

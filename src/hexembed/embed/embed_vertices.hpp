@@ -43,14 +43,30 @@ struct VertexOptions {
 ///
 /// `fronts[v]` (optional, grid space) lists the directions in which v's curved curves leave it.
 /// Where given, the wanted node is the corner of the cell containing v that lies behind the fewest
-/// of them (a negative dot product with the node's offset from v), then the nearest; a node behind
-/// the start of an arc would take the curve's first grid edge back over its end (and a projection
-/// onto the arc from there can fall onto its other end). Straight curves need no entry. Vertices
-/// with another vertex within two cells keep the plain rule (their room is needed for collisions).
+/// of them (a dot product with the node's offset from v below -tolerance), then behind the fewest
+/// half-turn arcs whose other end was already placed behind (vertices in id order), then the nearest; a
+/// node behind the start of an arc would take the curve's first grid edge back over its end (and a
+/// projection onto the arc from there can fall onto its other end). Where two arcs leave v in
+/// opposite directions (the two halves of a circle) every corner lies behind one of them; the
+/// second rule then keeps a half circle from having both its ends behind. Straight curves need no
+/// entry. Vertices with another vertex within two cells keep the plain rule (their room is needed
+/// for collisions).
+struct ArcFront {
+  Vec3 direction;         ///< unit tangent, grid space, pointing into the curve
+  CurveId curve = kNone;  ///< the curve leaving the vertex in that direction
+  /// How far behind (grid cells) still counts as in front. An arc that turns by less than half a
+  /// turn has no point opposite a node a little behind its start, so a projection from there
+  /// stays at the start: `embed_vertices` gives such arcs a quarter cell (a corner 0.1 cells
+  /// behind need not give way to one 0.9 cells in front, with the curves at the vertex following
+  /// it a cell off their geometry). Half circles and longer arcs get none.
+  double tolerance = 0.0;
+  /// A half circle or longer arc (no tolerance): its two ends are kept from both lying behind it.
+  bool half_turn = false;
+};
 std::vector<Int3> assign_vertex_nodes(const Grid& grid, std::span<const Vec3> points,
                                       std::span<const std::vector<VertexId>> related, int search_radius,
                                       std::vector<bool>* displaced = nullptr,
-                                      std::span<const std::vector<Vec3>> fronts = {});
+                                      std::span<const std::vector<ArcFront>> fronts = {});
 
 /// What the stage chose for one curve end at a vertex.
 struct CurveEndChoice {

@@ -3,6 +3,7 @@
 // the mesh's own topology and, for the B-Rep checks, the B-Rep and its query structure.
 #include "hexembed/verify/verify.hpp"
 
+#include "hexembed/brep/half_turn.hpp"
 #include "hexembed/core/disjoint_sets.hpp"
 #include "hexembed/quality/metrics.hpp"
 
@@ -958,11 +959,124 @@ class BRepChecker {
     };
     const double dc = measure(1, c2c_, curve_items_);
     const double ds = measure(2, s2c_, surface_items_);
-    std::stable_sort(rep_.far_entities.begin(), rep_.far_entities.end(), [](const FarEntity& a, const FarEntity& b) {
-      return std::pair(a.dim, a.id) < std::pair(b.dim, b.id);
-    });
+    measure_overhangs(1, c2c_, curve_items_);
+    measure_overhangs(2, s2c_, surface_items_);
+    for (auto* list : {&rep_.far_entities, &rep_.overhangs})
+      std::stable_sort(list->begin(), list->end(), [](const FarEntity& a, const FarEntity& b) {
+        return std::pair(a.dim, a.id) < std::pair(b.dim, b.id);
+      });
     rep_.figures["max_surface_node_distance_cells"] = ds / f_.h;
     rep_.figures["max_curve_node_distance_cells"] = dc / f_.h;
+  }
+
+  /// Whether B-Rep curve c is a straight segment (every polyline point on its chord).
+  [[nodiscard]] bool straight_curve(Index c) const {
+    const auto& pts = b_.curves[static_cast<std::size_t>(c)].points;
+    if (pts.size() < 3) return true;
+    const Vec3 a = b_.points[static_cast<std::size_t>(pts.front())],
+               b = b_.points[static_cast<std::size_t>(pts.back())];
+    const double len = (b - a).norm();
+    if (!(len > 0)) return false;  // closed
+    const Vec3 u = (b - a) / len;
+    for (Index p : pts) {
+      const Vec3 d = b_.points[static_cast<std::size_t>(p)] - a;
+      if ((d - d.dot(u) * u).norm() > 1e-6 * len) return false;
+    }
+    return true;
+  }
+
+  /// Step 6b: overhanging nodes (see VerifyReport::overhangs), per matched entity that turns by
+  /// half a turn: an open curve whose tangent turns by at least kHalfTurn, a surface whose normals
+  /// span that much at a straight rim curve (a half cylinder's generator). Past the bound of such
+  /// an entity the opposite point of the untrimmed carrier lies inside the trimmed range, and an
+  /// extrema search confined to the range returns it: the far side. "Past" is judged against the
+  /// smooth entity, not its facets: an end's tangent (a rim's tangent plane) is its first chord
+  /// (facet) turned on by half the turn to the next one.
+  void measure_overhangs(int dim, const std::map<Index, Index>& m2c, const std::map<Index, std::vector<Index>>& items) {
+    const double off = 1e-3 * f_.h;  // how far past the bound counts
+    auto pt = [&](Index p) -> const Vec3& { return b_.points[static_cast<std::size_t>(p)]; };
+    for (const auto& [mt, matched] : m2c) {
+      const Index ct = matched;  // a plain variable: lambdas below capture it
+      const std::vector<Index>& nodes = items.at(mt);
+      if (nodes.empty()) continue;
+      std::vector<char> over(nodes.size(), 0);
+      std::vector<double> d(nodes.size(), 0.0), far_side(nodes.size(), 0.0);
+      if (dim == 1) {
+        // Curves: behind the smooth tangent at an end, within two cells of it; the far side is the
+        // other end.
+        const Curve& cu = b_.curves[static_cast<std::size_t>(ct)];
+        if (cu.start == kNone || cu.start == cu.end || cu.points.size() < 3 || curve_turning(b_, cu) < kHalfTurn)
+          continue;
+        struct End {
+          Vec3 at, tangent, other;
+        };
+        std::array<End, 2> ends;
+        for (int e = 0; e < 2; ++e) {
+          const std::size_t n = cu.points.size();
+          auto p = [&](std::size_t i) -> const Vec3& { return pt(cu.points[e == 0 ? i : n - 1 - i]); };
+          const Vec3 d1 = (p(1) - p(0)).normalized(), d2 = (p(2) - p(1)).normalized();
+          ends[static_cast<std::size_t>(e)] = {p(0), (1.5 * d1 - 0.5 * d2).normalized(), p(n - 1)};
+        }
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nodes.size(), 256),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                            for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                              const Vec3& x = node(nodes[i]);
+                              d[i] = q_.closest_on_curve(ct, x).distance;
+                              for (const End& e : ends)
+                                if ((x - e.at).norm() < 2 * f_.h && (x - e.at).dot(e.tangent) < -off) {
+                                  over[i] = 1;
+                                  far_side[i] = (x - e.other).norm();
+                                }
+                            }
+                          });
+      } else {
+        // Surfaces: the rim edges on straight curves, and the facets.
+        const Surface& su = b_.surfaces[static_cast<std::size_t>(ct)];
+        std::set<std::pair<Index, Index>> rim;
+        for (const auto& loop : su.loops)
+          for (const CurveUse& u : loop) {
+            if (!straight_curve(u.curve)) continue;
+            const auto& pts = b_.curves[static_cast<std::size_t>(u.curve)].points;
+            for (std::size_t i = 1; i < pts.size(); ++i) rim.insert(std::minmax(pts[i - 1], pts[i]));
+          }
+        if (rim.empty()) continue;
+        const SurfaceFacets facets = surface_facets(b_, ct);
+        if (!facets.half_turn) continue;
+        const auto& tris = su.triangles;
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, nodes.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+              for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                const Vec3& x = node(nodes[i]);
+                const SurfacePoint sp = q_.closest_on_surface(ct, x);
+                d[i] = sp.distance;
+                const auto k = static_cast<std::size_t>(sp.triangle);
+                const Triangle& t = tris[k];
+                const Vec3& n = facets.normals[k];
+                if (n.isZero()) continue;
+                for (int e = 0; e < 3 && !over[i]; ++e) {
+                  const Index pa = t[static_cast<std::size_t>(e)], pb = t[static_cast<std::size_t>((e + 1) % 3)];
+                  if (!rim.count(std::minmax(pa, pb))) continue;
+                  if ((x - pt(pa)).dot(rim_outward(b_, su, facets, k, pa, pb)) <= off) continue;
+                  // Past the rim: the far side is the nearest triangle facing the other way.
+                  double far = std::numeric_limits<double>::infinity();
+                  for (std::size_t j = 0; j < tris.size(); ++j)
+                    if (!facets.normals[j].isZero() && facets.normals[j].dot(n) <= facets.opposite)
+                      far = std::min(far, (x - facets.centroids[j]).norm());
+                  if (std::isfinite(far)) over[i] = 1, far_side[i] = far;
+                }
+              }
+            });
+      }
+      double sum = 0.0;
+      std::size_t first = nodes.size();
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        sum += over[i] ? far_side[i] : d[i];
+        if (over[i] && first == nodes.size()) first = i;
+      }
+      const double mean = sum / static_cast<double>(nodes.size());
+      if (first < nodes.size() && mean > tol_)
+        rep_.overhangs.push_back({dim == 1 ? Dim::Curve : Dim::Surface, ct, mean / f_.h, node(nodes[first])});
+    }
   }
 
   // Step 7: the mesh covers each whole entity, not a piece near it; the volume ratio.

@@ -66,6 +66,16 @@ struct VerifyReport {
   /// average (by B-Rep id; none when the matching by geometry left them unmatched). A finding, not
   /// a failure: the topology may still be right while a feature is not resolved.
   std::vector<FarEntity> far_entities;
+  /// With a B-Rep: the matched curved curves and surfaces that the mesh overhangs. A node overhangs
+  /// its entity when the entity's closest point to it lies on the entity's boundary (an end of an
+  /// open curve, a rim edge of a surface) while the node is off the entity; a projection onto a
+  /// trimmed arc or a trimmed cylinder from there lands at the bound, or (a CAD kernel's extrema
+  /// search over the trimmed range failing at the bound) anywhere on the entity. Listed when the
+  /// mean distance, with each overhanging node counted at the entity's box diagonal (the worst
+  /// such a projection can give), exceeds the tolerance; `mean_cells` is that pessimistic mean,
+  /// `where` the first overhanging node. Straight curves and planar surfaces are never listed
+  /// (their projections are exact past the bounds). A finding, not a failure.
+  std::vector<FarEntity> overhangs;
 
   [[nodiscard]] bool ok() const { return failures.empty(); }
 };

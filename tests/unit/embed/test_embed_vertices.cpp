@@ -247,20 +247,60 @@ TEST(EmbedVertices, AssignNodesInFrontOfArcs) {
   const Grid g(Vec3(0, 0, 0), 1.0, {6, 6, 6});
   const std::vector<Vec3> pts{Vec3(2.4, 2.3, 2.2)};
   const std::vector<std::vector<VertexId>> related{{}};
-  const std::vector<std::vector<Vec3>> none{{}};
+  const std::vector<std::vector<ArcFront>> none{{}};
   EXPECT_EQ(assign_vertex_nodes(g, pts, related, 2, nullptr, none)[0], (Int3{2, 2, 2}));
-  const std::vector<std::vector<Vec3>> plus_x{{Vec3(1, 0, 0)}};
+  const std::vector<std::vector<ArcFront>> plus_x{{{Vec3(1, 0, 0), 0}}};
   EXPECT_EQ(assign_vertex_nodes(g, pts, related, 2, nullptr, plus_x)[0], (Int3{3, 2, 2}));
   // Two arcs leaving along +x and +y: the corner in front of both.
-  const std::vector<std::vector<Vec3>> xy{{Vec3(1, 0, 0), Vec3(0, 1, 0)}};
+  const std::vector<std::vector<ArcFront>> xy{{{Vec3(1, 0, 0), 0}, {Vec3(0, 1, 0), 1}}};
   EXPECT_EQ(assign_vertex_nodes(g, pts, related, 2, nullptr, xy)[0], (Int3{3, 3, 2}));
   // Opposite arcs (+x and -x): every corner is behind one of them; the nearest is kept.
-  const std::vector<std::vector<Vec3>> opposite{{Vec3(1, 0, 0), Vec3(-1, 0, 0)}};
+  const std::vector<std::vector<ArcFront>> opposite{{{Vec3(1, 0, 0), 0}, {Vec3(-1, 0, 0), 1}}};
   EXPECT_EQ(assign_vertex_nodes(g, pts, related, 2, nullptr, opposite)[0], (Int3{2, 2, 2}));
+  // With a tolerance of a quarter cell (an arc turning by less than half a turn) a node 0.2 cells
+  // behind counts as in front: (2,2,2) is kept; 0.4 cells behind does not.
+  const std::vector<std::vector<ArcFront>> tolerant{{{Vec3(1, 0, 0), 0, 0.25}}};
+  EXPECT_EQ(assign_vertex_nodes(g, std::vector<Vec3>{Vec3(2.2, 2.3, 2.2)}, related, 2, nullptr, tolerant)[0],
+            (Int3{2, 2, 2}));
+  EXPECT_EQ(assign_vertex_nodes(g, pts, related, 2, nullptr, tolerant)[0], (Int3{3, 2, 2}));
   // A vertex on a node is behind nothing: it stays.
   const std::vector<Vec3> on{Vec3(2, 2, 2)};
   EXPECT_EQ(assign_vertex_nodes(g, on, related, 2, nullptr, plus_x)[0], (Int3{2, 2, 2}));
-  EXPECT_THROW((void)assign_vertex_nodes(g, pts, related, 2, nullptr, std::vector<std::vector<Vec3>>(2)), InvalidInput);
+  EXPECT_THROW((void)assign_vertex_nodes(g, pts, related, 2, nullptr, std::vector<std::vector<ArcFront>>(2)),
+               InvalidInput);
+}
+
+// Two half circles between the same two vertices (a circle split at a diameter): at each vertex
+// the arcs leave in opposite directions, so every cell corner lies behind one of them. The nearest
+// corners lie behind the same half circle at both vertices, which would then have both its ends
+// behind it (and a projection onto it from there lands on its other end). The second vertex takes
+// the nearest corner behind the other half instead.
+TEST(EmbedVertices, AssignNodesKeepsAHalfCircleFromHavingBothEndsBehind) {
+  const Grid g(Vec3(0, 0, 0), 1.0, {8, 8, 8});
+  // The diameter along x from (2.2, 2.5, 2.3) to (5.8, 2.5, 2.3); the half circles leave along
+  // -z (curve 0, below) and +z (curve 1, above). Both vertices lie 0.3 above the plane z = 2.
+  const std::vector<Vec3> pts{Vec3(2.2, 2.5, 2.3), Vec3(5.8, 2.5, 2.3)};
+  const std::vector<std::vector<VertexId>> related{{1}, {0}};
+  const std::vector<std::vector<ArcFront>> fronts{{{Vec3(0, 0, -1), 0, 0.0, true}, {Vec3(0, 0, 1), 1, 0.0, true}},
+                                                  {{Vec3(0, 0, -1), 0, 0.0, true}, {Vec3(0, 0, 1), 1, 0.0, true}}};
+  const auto c = assign_vertex_nodes(g, pts, related, 2, nullptr, fronts);
+  // Vertex 0 keeps its nearest node (z = 2, behind curve 1 by 0.3, ties in y broken by distance);
+  // vertex 1 takes z = 3, behind curve 0 by 0.7, though z = 2 is nearer.
+  EXPECT_EQ(c[0][2], 2);
+  EXPECT_EQ(c[1][2], 3);
+  EXPECT_EQ(c[0][0], 2);
+  EXPECT_EQ(c[1][0], 6);
+  // Without the other arc's end in play, or for arcs shorter than half a turn (whose projection
+  // stays at the end), each vertex takes its nearest corner.
+  const std::vector<std::vector<ArcFront>> separate{{{Vec3(0, 0, -1), 0, 0.0, true}, {Vec3(0, 0, 1), 1, 0.0, true}},
+                                                    {{Vec3(0, 0, -1), 2, 0.0, true}, {Vec3(0, 0, 1), 3, 0.0, true}}};
+  const std::vector<std::vector<ArcFront>> shorter{{{Vec3(0, 0, -1), 0}, {Vec3(0, 0, 1), 1}},
+                                                   {{Vec3(0, 0, -1), 0}, {Vec3(0, 0, 1), 1}}};
+  for (const auto& f : {separate, shorter}) {
+    const auto d = assign_vertex_nodes(g, pts, related, 2, nullptr, f);
+    EXPECT_EQ(d[0][2], 2);
+    EXPECT_EQ(d[1][2], 2);
+  }
 }
 
 // A curve that is curved further on but leaves its vertex straight is no arc start there: at the

@@ -4,7 +4,10 @@
 
 #include "hexembed/verify/verify.hpp"
 
+#include "../../support/faceted_models.hpp"
 #include "hexembed/brep/primitives.hpp"
+#include "hexembed/embed/embed_features.hpp"
+#include "hexembed/mesh/from_embedding.hpp"
 #include "hexembed/mesh/structured.hpp"
 
 #include <gmock/gmock.h>
@@ -297,6 +300,78 @@ TEST(VerifyAgainstBRep, EntitiesFartherThanACellOnAverageAreNamed) {
   EXPECT_TRUE(std::is_sorted(r.far_entities.begin(), r.far_entities.end(), [](const FarEntity& a, const FarEntity& c) {
     return std::pair(a.dim, a.id) < std::pair(c.dim, c.id);
   }));
+}
+
+// A mesh that overhangs a half cylinder's straight rims (nodes past the rim, where the untrimmed
+// cylinder's opposite point lies inside the trimmed range) or a half circle's ends is named; one
+// that overhangs a planar face or a straight curve is not (their projections stay exact past the
+// bounds).
+TEST(VerifyAgainstBRep, OverhangsOfHalfTurnSurfacesAndArcsAreNamed) {
+  // A D-shaped prism along x: a half disk of radius 2 (y >= 0, 12 facets) between x = 0 and 2.
+  constexpr double kR = 2.0;
+  std::vector<std::array<double, 2>> profile;
+  for (int i = 0; i <= 12; ++i) {
+    const double a = -0.5 * M_PI + M_PI * i / 12;
+    profile.push_back({kR * std::cos(a), kR * std::sin(a)});
+  }
+  const BRep b = test::faceted_prism(profile, 2.0);
+  const BRepQuery q(b);
+  const double h = 0.25;
+  Embedding emb(Grid(Vec3(-0.5 - 0.5 * h, -0.5 - 0.3 * h, -2.5 - 0.4 * h), h, {12, 12, 21}));
+  ASSERT_TRUE(embed_features(q, emb).ok());
+  HexMesh m = mesh_from_embedding(b, emb);
+  VerifyOptions o;
+  o.match_by_geometry = false;
+  ASSERT_TRUE(verify_against_brep(m, b, q, o).ok());
+  // The curved surface (normals not all parallel) and the half circles (the curves not straight).
+  SurfaceId curved = kNone;
+  for (SurfaceId s = 0; s < b.num_surfaces(); ++s) {
+    const auto& t = b.surfaces[static_cast<std::size_t>(s)].triangles;
+    if (std::any_of(t.begin(), t.end(), [&](const Triangle& x) {
+          const Vec3 n = (b.points[x[1]] - b.points[x[0]]).cross(b.points[x[2]] - b.points[x[0]]);
+          return std::abs(n.normalized().y()) < 0.99 && std::abs(n.normalized().x()) < 0.99;
+        }))
+      curved = s;
+  }
+  ASSERT_NE(curved, kNone);
+  // The nodes on the rim lines (y = 0, z = +-2) and the vertex nodes at their ends, moved to
+  // y = -0.4 cells: past the half cylinder's rims and the half circles' ends, off the diameter
+  // face by 0.4 cells only. (The embedding puts a vertex node in front of its half circle, on
+  // the side y > 0.)
+  std::vector<Index> moved;
+  for (Index n = 0; n < static_cast<Index>(m.nodes.size()); ++n) {
+    const EntityRef& own = m.node_owner[static_cast<std::size_t>(n)];
+    const bool on_rim = own.dim == Dim::Curve && b.curves[static_cast<std::size_t>(own.id)].points.size() == 2 &&
+                        std::abs(b.points[b.curves[static_cast<std::size_t>(own.id)].points[0]].x() -
+                                 b.points[b.curves[static_cast<std::size_t>(own.id)].points[1]].x()) > 1.0;
+    if (on_rim || own.dim == Dim::Vertex) {
+      m.nodes[static_cast<std::size_t>(n)].y() = -0.4 * h;
+      moved.push_back(n);
+    }
+  }
+  ASSERT_FALSE(moved.empty());
+  const VerifyReport r = verify_against_brep(m, b, q, o);
+  std::vector<SurfaceId> surfaces;
+  std::vector<CurveId> curves;
+  for (const FarEntity& f : r.overhangs) {
+    EXPECT_GT(f.mean_cells, o.tolerance_cells);
+    (f.dim == Dim::Surface ? surfaces : curves).push_back(f.id);
+  }
+  EXPECT_EQ(surfaces, std::vector<SurfaceId>{curved});  // not the planar faces beside the rims
+  // The half circles end at the rims: their end nodes moved past their ends; the rim lines are
+  // straight and never listed.
+  ASSERT_EQ(curves.size(), 2u);
+  for (CurveId c : curves) {
+    const Curve& cu = b.curves[static_cast<std::size_t>(c)];
+    EXPECT_NE(cu.start, cu.end);
+    EXPECT_GT(cu.points.size(), 3u) << "curve " << c << " is a half circle, not a rim line";
+  }
+  // The first overhanging node of each entity is one of those moved.
+  for (const FarEntity& f : r.overhangs)
+    EXPECT_TRUE(std::any_of(moved.begin(), moved.end(),
+                            [&](Index n) { return (m.nodes[static_cast<std::size_t>(n)] - f.where).norm() < 1e-12; }));
+  // Overhangs are findings, not failures.
+  EXPECT_TRUE(r.ok()) << all_failures(r);
 }
 
 TEST(VerifyAgainstBRep, ShiftedMeshDoesNotMatch) {
