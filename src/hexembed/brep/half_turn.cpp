@@ -34,8 +34,24 @@ SurfaceFacets surface_facets(const BRep& brep, SurfaceId s) {
     const Vec3 n = (b - a).cross(c - a);
     if (n.norm() > 0) f.normals[k] = n.normalized();
     f.centroids[k] = (a + b + c) / 3.0;
-    for (Index p : tris[k]) f.at_point[p].push_back(k);
   }
+  // The widest pair of normals, by two farthest-point passes (exact for a cylindrical patch). A
+  // surface whose normals span less than a quarter turn cannot face itself by half a turn: the
+  // rest (neighbours, facet turn) is left empty.
+  auto farthest_from = [&](const Vec3& n) {
+    std::size_t best = 0;
+    double lowest = 2.0;
+    for (std::size_t k = 0; k < f.normals.size(); ++k)
+      if (!f.normals[k].isZero() && f.normals[k].dot(n) < lowest) lowest = f.normals[k].dot(n), best = k;
+    return best;
+  };
+  const auto first = std::find_if(f.normals.begin(), f.normals.end(), [](const Vec3& n) { return !n.isZero(); });
+  if (first == f.normals.end()) return f;
+  const std::size_t wa = farthest_from(*first), wb = farthest_from(f.normals[wa]);
+  const double widest = f.normals[wa].dot(f.normals[wb]);
+  if (widest > 0.0) return f;
+  for (std::size_t k = 0; k < tris.size(); ++k)
+    for (Index p : tris[k]) f.at_point[p].push_back(k);
   // The facets' turn: the median over non-coplanar neighbours (robust to slivers' normals;
   // coplanar pairs such as a quad's two halves do not count).
   std::vector<double> turns;
@@ -51,19 +67,7 @@ SurfaceFacets surface_facets(const BRep& brep, SurfaceId s) {
     f.facet_turn = turns[turns.size() / 2];
   }
   f.opposite = std::cos(std::max(0.0, kHalfTurn - f.facet_turn));
-  // The widest pair of normals, by two farthest-point passes (exact for a cylindrical patch).
-  auto farthest_from = [&](const Vec3& n) {
-    std::size_t best = 0;
-    double lowest = 2.0;
-    for (std::size_t k = 0; k < f.normals.size(); ++k)
-      if (!f.normals[k].isZero() && f.normals[k].dot(n) < lowest) lowest = f.normals[k].dot(n), best = k;
-    return best;
-  };
-  const auto first = std::find_if(f.normals.begin(), f.normals.end(), [](const Vec3& n) { return !n.isZero(); });
-  if (first != f.normals.end()) {
-    const std::size_t a = farthest_from(*first), b = farthest_from(f.normals[a]);
-    f.half_turn = f.normals[a].dot(f.normals[b]) <= f.opposite;
-  }
+  f.half_turn = widest <= f.opposite;
   return f;
 }
 

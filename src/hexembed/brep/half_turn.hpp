@@ -36,7 +36,8 @@ struct SurfaceFacets {
   bool half_turn = false;  ///< two of its normals face each other by half a turn
 };
 
-/// The facets of surface s. O(T log T) for T triangles.
+/// The facets of surface s. O(T log T) for T triangles. Where the normals span less than a quarter
+/// turn only `normals` and `centroids` are filled (`half_turn` false, `facet_turn` 0).
 SurfaceFacets surface_facets(const BRep& brep, SurfaceId s);
 
 /// The direction past the rim edge (pa, pb) of triangle k of the surface, in the smooth surface's

@@ -63,18 +63,19 @@ TEST(HalfTurn, CurveTurningOfInscribedArcs) {
 
 TEST(HalfTurn, WhichCylinderPatchesFaceThemselvesByHalfATurn) {
   // The facets' turn is one facet's angle; a half cylinder's extreme facets face each other by
-  // pi less that, which counts; 174 degrees (nist_ftc_10's) and a quarter do not.
+  // pi less that, which counts; 174 degrees (nist_ftc_10's), 120 and 80 do not. Below a quarter
+  // turn between the widest normals the facets' turn is not measured (0).
   struct Row {
     double span_deg;
     int facets;
     bool half_turn;
   };
-  for (const Row& row :
-       {Row{180, 12, true}, Row{180, 5, true}, Row{200, 10, true}, Row{174, 12, false}, Row{90, 6, false}}) {
+  for (const Row& row : {Row{180, 12, true}, Row{180, 5, true}, Row{200, 10, true}, Row{174, 12, false},
+                         Row{120, 6, false}, Row{80, 4, false}}) {
     const double span = row.span_deg * M_PI / 180.0;
     const BRep b = cylinder_patch(3.0, -0.5 * span, span, row.facets);
     const SurfaceFacets f = surface_facets(b, 0);
-    EXPECT_NEAR(f.facet_turn, span / row.facets, 1e-9) << row.span_deg << " degrees";
+    EXPECT_NEAR(f.facet_turn, row.span_deg > 90 ? span / row.facets : 0.0, 1e-9) << row.span_deg << " degrees";
     EXPECT_EQ(f.half_turn, row.half_turn) << row.span_deg << " degrees in " << row.facets;
     EXPECT_EQ(f.normals.size(), b.surfaces[0].triangles.size());
     for (const Vec3& n : f.normals) EXPECT_NEAR(n.norm(), 1.0, 1e-12);
