@@ -272,7 +272,10 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   // Placements are compared by the entities off their geometry only where the cell resolves every
   // feature: below that such entities are expected (the features-below-cell warning names them),
   // and another placement trades some for others.
-  const bool compare_geometry = !baseline && features_below(stats, first_grid.spacing()).empty();
+  // (Every placement has the first one's spacing, so its features below the cell are the ones
+  // named after the scan.)
+  const std::vector<FeatureSize> small = features_below(stats, first_grid.spacing());
+  const bool compare_geometry = !baseline && small.empty();
   std::vector<Attempt> valid;  // valid base meshes not completed yet, in placement order
   std::optional<Attempt> best_failure;
   auto keep_failure = [&](Attempt&& at) {
@@ -375,7 +378,6 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   // embedding keeps the topology where it succeeds, but such an entity may be one or two grid
   // entities wide, or fall onto the nodes of its neighbour. Named, with the size that would capture
   // them (two cells across, as the default resolution wants).
-  const std::vector<FeatureSize> small = features_below(stats, grid.spacing());
   {
     std::vector<nlohmann::json> js;
     js.reserve(small.size());

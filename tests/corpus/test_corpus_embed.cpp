@@ -68,6 +68,14 @@ Verdict run(const fs::path& model, const std::string& method, std::int64_t cells
   return v;
 }
 
+/// A test name from a model file parameter: its stem, with '_' for what gtest does not allow.
+std::string model_test_name(const ::testing::TestParamInfo<std::string>& info) {
+  std::string n = fs::path(info.param).stem().string();
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return n;
+}
+
 }  // namespace
 
 class PaperSideBySide : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
@@ -171,12 +179,7 @@ TEST_P(VisibleTriangleMesh, BaseMeshPassesHexcheckAtTheDefaultResolution) {
 INSTANTIATE_TEST_SUITE_P(Visible, VisibleTriangleMesh,
                          ::testing::Values("netgen_hinge.stl", "occt_sh1.stl", "c3d_fandisk.obj",
                                            "cino_cube_minus_sphere.obj"),
-                         [](const auto& info) {
-                           std::string n = fs::path(info.param).stem().string();
-                           for (char& ch : n)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return n;
-                         });
+                         model_test_name);
 
 // Visible CAD parts at the resolution the tool picks itself, made by the hexembed command (base
 // stage) and judged by hexcheck against the CAD model. gmsh_Angled and nist_ftc_09 have half
@@ -206,9 +209,4 @@ TEST_P(VisibleCad, BaseMeshPassesHexcheckAtTheDefaultResolution) {
 INSTANTIATE_TEST_SUITE_P(Visible, VisibleCad,
                          ::testing::Values("asi_box-corner-cut-fillet.stp", "asi_obstructed-hole.step",
                                            "nist_ftc_11_asme1_rb.stp", "gmsh_Angled.step", "nist_ftc_09_asme1_rd.stp"),
-                         [](const auto& info) {
-                           std::string n = fs::path(info.param).stem().string();
-                           for (char& ch : n)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return n;
-                         });
+                         model_test_name);

@@ -8,6 +8,19 @@
 
 namespace hexembed {
 
+bool curve_is_straight(const BRep& brep, const Curve& curve) {
+  const Vec3 a = brep.points[static_cast<std::size_t>(curve.points.front())];
+  const Vec3 b = brep.points[static_cast<std::size_t>(curve.points.back())];
+  const double len = (b - a).norm();
+  if (!(len > 0)) return false;
+  const Vec3 u = (b - a) / len;
+  for (Index p : curve.points) {
+    const Vec3 d = brep.points[static_cast<std::size_t>(p)] - a;
+    if ((d - d.dot(u) * u).norm() > 1e-6 * len) return false;
+  }
+  return true;
+}
+
 double curve_turning(const BRep& brep, const Curve& curve) {
   double turn = 0.0;
   std::size_t segs = 0;

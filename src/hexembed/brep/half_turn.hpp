@@ -19,6 +19,10 @@ namespace hexembed {
 /// has no opposite point in range for a node a little past its bound.
 inline constexpr double kHalfTurn = 3.14159265358979323846 * (1.0 - 2.0 / 180.0);
 
+/// True when every point of the curve's polyline lies on the chord between its ends (within 1e-6
+/// of the chord's length): a straight curve. False for a closed curve (a zero chord).
+bool curve_is_straight(const BRep& brep, const Curve& curve);
+
 /// The angle the curve's tangent turns through: its polyline's turning scaled by n/(n-1) for n
 /// segments (a polyline inscribed in an arc turns by one segment's angle less than the arc).
 /// 0 for a straight curve or one of a single segment.

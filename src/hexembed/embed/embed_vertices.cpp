@@ -432,21 +432,6 @@ bool claim_choice(Embedding& embedding, const NodeState& st, const std::vector<E
   return true;
 }
 
-/// True when every point of the curve's polyline lies on the chord between its ends (within 1e-6
-/// of the chord's length): a straight curve.
-bool is_straight(const BRep& brep, const Curve& cu) {
-  const Vec3 a = brep.points[static_cast<std::size_t>(cu.points.front())];
-  const Vec3 b = brep.points[static_cast<std::size_t>(cu.points.back())];
-  const double len = (b - a).norm();
-  if (!(len > 0)) return false;
-  const Vec3 u = (b - a) / len;
-  for (Index p : cu.points) {
-    const Vec3 d = brep.points[static_cast<std::size_t>(p)] - a;
-    if ((d - d.dot(u) * u).norm() > 1e-6 * len) return false;
-  }
-  return true;
-}
-
 /// True when the curve runs straight for at least `reach` (model units) from its start
 /// (`at_start`) or end: its polyline up to that arc length lies on the line of its first segment
 /// (within 1e-6 of `reach`). A curve that bends only further away, like a line that runs into a
@@ -674,7 +659,7 @@ EmbedReport embed_vertices(const BRep& brep, const BRepQuery& query, Embedding& 
   std::vector<std::vector<ArcFront>> fronts(static_cast<std::size_t>(nv));
   for (CurveId c = 0; c < brep.num_curves(); ++c) {
     const Curve& cu = brep.curves[static_cast<std::size_t>(c)];
-    if (cu.start == kNone || is_straight(brep, cu)) continue;
+    if (cu.start == kNone || curve_is_straight(brep, cu)) continue;
     for (const bool at_start : {true, false}) {
       const VertexId v = at_start ? cu.start : cu.end;
       if (exact_polylines && starts_straight(brep, cu, at_start, 4.0 * h)) continue;  // no arc start at v

@@ -969,22 +969,6 @@ class BRepChecker {
     rep_.figures["max_curve_node_distance_cells"] = dc / f_.h;
   }
 
-  /// Whether B-Rep curve c is a straight segment (every polyline point on its chord).
-  [[nodiscard]] bool straight_curve(Index c) const {
-    const auto& pts = b_.curves[static_cast<std::size_t>(c)].points;
-    if (pts.size() < 3) return true;
-    const Vec3 a = b_.points[static_cast<std::size_t>(pts.front())],
-               b = b_.points[static_cast<std::size_t>(pts.back())];
-    const double len = (b - a).norm();
-    if (!(len > 0)) return false;  // closed
-    const Vec3 u = (b - a) / len;
-    for (Index p : pts) {
-      const Vec3 d = b_.points[static_cast<std::size_t>(p)] - a;
-      if ((d - d.dot(u) * u).norm() > 1e-6 * len) return false;
-    }
-    return true;
-  }
-
   /// Step 6b: overhanging nodes (see VerifyReport::overhangs), per matched entity that turns by
   /// half a turn: an open curve whose tangent turns by at least kHalfTurn, a surface whose normals
   /// span that much at a straight rim curve (a half cylinder's generator). Past the bound of such
@@ -1035,7 +1019,7 @@ class BRepChecker {
         std::set<std::pair<Index, Index>> rim;
         for (const auto& loop : su.loops)
           for (const CurveUse& u : loop) {
-            if (!straight_curve(u.curve)) continue;
+            if (!curve_is_straight(b_, b_.curves[static_cast<std::size_t>(u.curve)])) continue;
             const auto& pts = b_.curves[static_cast<std::size_t>(u.curve)].points;
             for (std::size_t i = 1; i < pts.size(); ++i) rim.insert(std::minmax(pts[i - 1], pts[i]));
           }
