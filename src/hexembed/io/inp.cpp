@@ -1,14 +1,40 @@
 #include "hexembed/io/inp.hpp"
 
 #include "hexembed/core/atomic_file.hpp"
+#include "hexembed/core/errors.hpp"
 #include "hexembed/io/ownership_sets.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
+#include <set>
 #include <string>
 
 namespace hexembed {
+
+namespace {
+
+constexpr std::array<std::pair<InpElement, std::string_view>, 3> kElements = {
+    {{InpElement::C3D8, "C3D8"}, {InpElement::C3D8I, "C3D8I"}, {InpElement::C3D8R, "C3D8R"}}};
+
+}  // namespace
+
+std::string_view inp_element_name(InpElement element) {
+  for (const auto& [e, name] : kElements)
+    if (e == element) return name;
+  return "C3D8";
+}
+
+InpElement parse_inp_element(std::string_view name) {
+  std::string upper(name);
+  std::transform(upper.begin(), upper.end(), upper.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  for (const auto& [e, n] : kElements)
+    if (n == upper) return e;
+  throw InvalidInput(fmt::format("INP element type '{}': not one of C3D8, C3D8I, C3D8R", name));
+}
 
 int abaqus_face_of_face(int f) {
   // kHexFaces (0-based corners): {0,3,2,1} {4,5,6,7} {0,1,5,4} {1,2,6,5} {2,3,7,6} {3,0,4,7}.
@@ -27,14 +53,37 @@ void write_list(std::ofstream& out, const std::vector<Index>& ids) {
   }
 }
 
+/// Step 5 (optional): a node set per surface, the nodes of its quads, sorted; named as the surface unless a
+/// curve or vertex node set has that name.
+void write_surface_node_sets(std::ofstream& out, const HexMesh& mesh, const OwnershipSets& sets) {
+  const MeshTopology& t = mesh.topology;
+  std::set<std::string> taken(sets.curve_names.begin(), sets.curve_names.end());
+  taken.insert(sets.vertex_names.begin(), sets.vertex_names.end());
+  std::vector<std::vector<Index>> nodes(static_cast<std::size_t>(t.num_surfaces()));
+  for (std::size_t q = 0; q < mesh.quads.size(); ++q) {
+    auto& list = nodes[static_cast<std::size_t>(mesh.quad_surface[q])];
+    list.insert(list.end(), mesh.quads[q].begin(), mesh.quads[q].end());
+  }
+  for (Index s = 0; s < t.num_surfaces(); ++s) {
+    auto& list = nodes[static_cast<std::size_t>(s)];
+    if (list.empty()) continue;
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    const std::string& name = sets.surface_names[static_cast<std::size_t>(s)];
+    out << "*NSET, NSET=" << (taken.count(name) ? name + "_nodes" : name) << "\n";
+    write_list(out, list);
+  }
+}
+
 }  // namespace
 
-void write_inp(const HexMesh& mesh, const std::filesystem::path& path) {
+void write_inp(const HexMesh& mesh, const std::filesystem::path& path, const InpOptions& options) {
   const OwnershipSets sets = ownership_sets(mesh);
   const MeshTopology& t = mesh.topology;
+  const std::string_view element = inp_element_name(options.element);
   AtomicFile file(path);
   auto& out = file.stream();
-  out << "*HEADING\nhexembed all-hex mesh, " << mesh.num_hexes() << " C3D8 elements\n";
+  out << "*HEADING\nhexembed all-hex mesh, " << mesh.num_hexes() << " " << element << " elements\n";
   // Step 1: nodes.
   out << "*NODE\n";
   for (std::size_t i = 0; i < mesh.nodes.size(); ++i)
@@ -43,7 +92,7 @@ void write_inp(const HexMesh& mesh, const std::filesystem::path& path) {
   for (Index v = 0; v < t.num_volumes(); ++v) {
     const auto& hexes = sets.block_hexes[static_cast<std::size_t>(v)];
     if (hexes.empty()) continue;
-    out << "*ELEMENT, TYPE=C3D8, ELSET=" << sets.volume_names[static_cast<std::size_t>(v)] << "\n";
+    out << "*ELEMENT, TYPE=" << element << ", ELSET=" << sets.volume_names[static_cast<std::size_t>(v)] << "\n";
     for (Index h : hexes) {
       const auto& n = mesh.hexes[static_cast<std::size_t>(h)];
       out << fmt::format("{}, {}, {}, {}, {}, {}, {}, {}, {}\n", sets.element_of_hex[static_cast<std::size_t>(h)] + 1,
@@ -70,6 +119,7 @@ void write_inp(const HexMesh& mesh, const std::filesystem::path& path) {
     if (n == kNone) continue;
     out << "*NSET, NSET=" << sets.vertex_names[static_cast<std::size_t>(v)] << "\n" << n + 1 << "\n";
   }
+  if (options.surface_node_sets) write_surface_node_sets(out, mesh, sets);
   file.commit();
 }
 

@@ -44,7 +44,7 @@ void write_mesh(const HexMesh& mesh, const fs::path& path, const WriteOptions& o
   } else if (ext == ".exo" || ext == ".e") {
     write_exodus(mesh, path);
   } else if (ext == ".inp") {
-    write_inp(mesh, path);
+    write_inp(mesh, path, options.inp);
   } else {
     write_vtu(mesh, path, options.vtu);
   }

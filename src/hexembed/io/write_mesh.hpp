@@ -3,6 +3,7 @@
 /// Picks the writer by file extension: .msh (MSH 4.1), .vtu (VTK XML), .exo/.e (Exodus II), .inp
 /// (Abaqus).
 
+#include "hexembed/io/inp.hpp"
 #include "hexembed/io/msh.hpp"
 #include "hexembed/io/vtu.hpp"
 
@@ -16,6 +17,7 @@ namespace hexembed {
 struct WriteOptions {
   MshOptions msh;
   VtuOptions vtu;
+  InpOptions inp;
 };
 
 /// The extensions `write_mesh` knows (lower case, with the dot).

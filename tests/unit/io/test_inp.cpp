@@ -5,12 +5,15 @@
 
 #include "hexembed/io/inp.hpp"
 
+#include "hexembed/core/errors.hpp"
 #include "hexembed/mesh/structured.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -99,6 +102,52 @@ TEST(Inp, DeckHoldsTheMeshAndItsOwnership) {
   }
   EXPECT_EQ(d.nsets.size(), static_cast<std::size_t>(m.topology.num_curves() + m.topology.num_vertices));
   EXPECT_EQ(d.nsets.at("vertex_1"), std::vector<int>{m.vertex_node[0] + 1});
+}
+
+TEST(Inp, ElementTypeAndSurfaceNodeSets) {
+  HexMesh m = structured_lattice_mesh({std::vector<double>{0, 1, 2}, {0, 1}, {0, 1}}, {0, 1}, {2, 3, 2});
+  m.topology.surface_names.assign(static_cast<std::size_t>(m.topology.num_surfaces()), "");
+  m.topology.curve_names.assign(static_cast<std::size_t>(m.topology.num_curves()), "");
+  m.topology.surface_names[0] = "clamp";
+  m.topology.curve_names[0] = "clamp";  // a curve's node set of that name: the surface's gets "_nodes"
+  const fs::path dir = test::temp_dir("inp_options");
+  InpOptions o;
+  o.element = InpElement::C3D8I;
+  o.surface_node_sets = true;
+  write_inp(m, dir / "m.inp", o);
+  const Deck d = parse(dir / "m.inp");
+  std::ifstream in(dir / "m.inp");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.find("TYPE=C3D8,"), std::string::npos);
+  EXPECT_NE(text.find("*ELEMENT, TYPE=C3D8I, ELSET=volume_1"), std::string::npos);
+  EXPECT_NE(text.find(" C3D8I elements\n"), std::string::npos);
+  ASSERT_EQ(d.elements.size(), m.hexes.size());
+  // A node set per surface: the nodes of its quads.
+  for (Index s = 0; s < m.topology.num_surfaces(); ++s) {
+    std::set<int> want;
+    for (std::size_t q = 0; q < m.quads.size(); ++q)
+      if (m.quad_surface[q] == s)
+        for (Index n : m.quads[q]) want.insert(n + 1);
+    const std::string name = s == 0 ? "clamp_nodes" : "surface_" + std::to_string(s + 1);
+    ASSERT_TRUE(d.nsets.count(name)) << name;
+    const auto& got = d.nsets.at(name);
+    EXPECT_EQ(std::set<int>(got.begin(), got.end()), want) << name;
+    EXPECT_TRUE(std::is_sorted(got.begin(), got.end()));
+  }
+  EXPECT_TRUE(d.nsets.count("clamp"));  // the curve's
+  EXPECT_EQ(d.nsets.size(),
+            static_cast<std::size_t>(m.topology.num_curves() + m.topology.num_vertices + m.topology.num_surfaces()));
+  // The default deck is unchanged: C3D8, no surface node sets.
+  write_inp(m, dir / "plain.inp");
+  EXPECT_EQ(parse(dir / "plain.inp").nsets.size(),
+            static_cast<std::size_t>(m.topology.num_curves() + m.topology.num_vertices));
+}
+
+TEST(Inp, ElementNames) {
+  for (InpElement e : {InpElement::C3D8, InpElement::C3D8I, InpElement::C3D8R})
+    EXPECT_EQ(parse_inp_element(inp_element_name(e)), e);
+  EXPECT_EQ(parse_inp_element("c3d8i"), InpElement::C3D8I);
+  EXPECT_THROW(parse_inp_element("C3D20"), InvalidInput);
 }
 
 TEST(Inp, MeshioReadsNodesAndHexes) {
