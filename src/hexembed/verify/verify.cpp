@@ -891,6 +891,7 @@ class BRepChecker {
       }
       found += d <= 1.5 * tol_ ? 1 : 0;
       worst = std::max(worst, d);
+      if (std::isfinite(d)) rep_.distances.push_back({Dim::Vertex, v, d / f_.h, d / f_.h});
     }
     if (found != targets.size()) {
       fail("vertices: {} of {} B-Rep vertices have a mesh vertex node within {} cells", found, targets.size(), 1.5 * opt_.tolerance_cells);
@@ -952,6 +953,7 @@ class BRepChecker {
         }
         worst = std::max(worst, d[far]);
         const double mean = sum / static_cast<double>(d.size());
+        rep_.distances.push_back({dim == 1 ? Dim::Curve : Dim::Surface, ct, mean / f_.h, d[far] / f_.h});
         if (mean > tol_)
           rep_.far_entities.push_back({dim == 1 ? Dim::Curve : Dim::Surface, ct, mean / f_.h, node(nodes[far])});
       }
@@ -961,6 +963,10 @@ class BRepChecker {
     const double ds = measure(2, s2c_, surface_items_);
     measure_overhangs(1, c2c_, curve_items_);
     measure_overhangs(2, s2c_, surface_items_);
+    std::stable_sort(rep_.distances.begin(), rep_.distances.end(),
+                     [](const EntityDistance& a, const EntityDistance& b) {
+                       return std::pair(a.dim, a.id) < std::pair(b.dim, b.id);
+                     });
     for (auto* list : {&rep_.far_entities, &rep_.overhangs})
       std::stable_sort(list->begin(), list->end(), [](const FarEntity& a, const FarEntity& b) {
         return std::pair(a.dim, a.id) < std::pair(b.dim, b.id);

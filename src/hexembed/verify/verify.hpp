@@ -52,6 +52,15 @@ struct FarEntity {
   Vec3 where = Vec3::Zero();
 };
 
+/// How far the nodes a B-Rep entity owns lie from it: `id` is the B-Rep entity's; distances in median
+/// hex edges (a vertex: of its node; a curve or surface: the mean and the largest over its nodes).
+struct EntityDistance {
+  Dim dim = Dim::None;
+  Index id = kNone;
+  double mean_cells = 0.0;
+  double max_cells = 0.0;
+};
+
 /// The outcome: a list of failures (each one sentence, entities named by their 0-based ids; MSH tags
 /// are id + 1) and figures: hexes, nodes, median_edge (model units), min/mean_scaled_jacobian,
 /// inverted (hexes with scaled Jacobian <= 0), below_0.2, volume (model units cubed), empty_curves,
@@ -76,6 +85,9 @@ struct VerifyReport {
   /// `where` the first overhanging node. Straight curves and planar surfaces are never listed
   /// (their projections are exact past the bounds). A finding, not a failure.
   std::vector<FarEntity> overhangs;
+  /// With a B-Rep: per matched vertex, curve and surface (vertices, curves, surfaces, each by B-Rep id)
+  /// how far its owned nodes lie from it (what the report's entity table shows).
+  std::vector<EntityDistance> distances;
 
   [[nodiscard]] bool ok() const { return failures.empty(); }
 };

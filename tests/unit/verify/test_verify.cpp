@@ -302,6 +302,30 @@ TEST(VerifyAgainstBRep, EntitiesFartherThanACellOnAverageAreNamed) {
   }));
 }
 
+// Every matched vertex, curve and surface has its distance (what the HTML report's entity table shows):
+// the shifted box's faces across x lie 1.5 cells off everywhere, its vertices sqrt(1.5^2) = 1.5 off.
+TEST(VerifyAgainstBRep, DistancesPerEntity) {
+  const BRep b = box_brep(Vec3(1.5, 0, 0), Vec3(5.5, 4, 4), 1);
+  const BRepQuery q(b);
+  const HexMesh m = structured_box_mesh(Vec3(0, 0, 0), Vec3(4, 4, 4), {4, 4, 4});
+  VerifyOptions o;
+  o.match_by_geometry = false;
+  const VerifyReport r = verify_against_brep(m, b, q, o);
+  ASSERT_EQ(r.distances.size(), static_cast<std::size_t>(8 + 12 + 6));
+  EXPECT_TRUE(
+      std::is_sorted(r.distances.begin(), r.distances.end(), [](const EntityDistance& a, const EntityDistance& c) {
+        return std::pair(a.dim, a.id) < std::pair(c.dim, c.id);
+      }));
+  int across = 0;
+  for (const EntityDistance& d : r.distances) {
+    EXPECT_LE(d.mean_cells, d.max_cells + 1e-12);
+    if (d.dim == Dim::Vertex) EXPECT_NEAR(d.max_cells, 1.5, 1e-9);
+    if (d.dim == Dim::Surface && std::abs(d.mean_cells - 1.5) < 1e-9) ++across;
+    if (d.dim != Dim::Vertex) EXPECT_NEAR(d.max_cells, 1.5, 1e-9) << dim_name(d.dim) << " " << d.id;
+  }
+  EXPECT_EQ(across, 2);
+}
+
 // A mesh that overhangs a half cylinder's straight rims (nodes past the rim, where the untrimmed
 // cylinder's opposite point lies inside the trimmed range) or a half circle's ends is named; one
 // that overhangs a planar face or a straight curve is not (their projections stay exact past the
