@@ -6,6 +6,7 @@
 
 #include "hexembed/core/errors.hpp"
 #include "hexembed/io/write_mesh.hpp"
+#include "hexembed/pipeline/html_report.hpp"
 #include "hexembed/pipeline/mesh_model.hpp"
 
 #include <fmt/format.h>
@@ -37,8 +38,10 @@ std::string shown_list(const std::vector<T>& items, F item) {
   return list;
 }
 
-/// Step 0: refuse unusable outputs before any work (unknown format, missing folder).
+/// Step 0: refuse unusable outputs before any work (unknown format, missing folder, the HTML report's
+/// libraries missing).
 void check_outputs(const MeshCommand& cmd) {
+  if (!cmd.report.empty() && is_html_report(cmd.report)) check_html_report_libraries();
   for (const auto& out : cmd.outputs) {
     check_mesh_extension(out);
     const auto dir = std::filesystem::path(out).parent_path();
@@ -186,7 +189,12 @@ int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
     const WriteOptions wo = result_write_options(result, cmd.binary);
     for (const auto& out : cmd.outputs) write_mesh(result.mesh, out, wo);
   }
-  if (!cmd.report.empty()) result.report.write(cmd.report);
+  if (!cmd.report.empty()) {
+    if (is_html_report(cmd.report))
+      write_html_report(result, cmd.report);
+    else
+      result.report.write(cmd.report);
+  }
 
   print_diagnostics(result);
   if (result.inverted()) {

@@ -107,7 +107,9 @@ int main(int argc, char** argv) {
   m->add_option("--cell-budget", mesh.options.cell_budget, "Most cells the automatic resolution may choose")
       ->check(CLI::Range(std::int64_t{1000}, std::int64_t{2'000'000'000}))
       ->capture_default_str();
-  m->add_option("--report", mesh.report, "Write a JSON report (stage times, counts, peak memory)");
+  m->add_option("--report", mesh.report,
+                "Write a report: R.json (stage times, counts, peak memory, diagnostics) or R.html (one page: a 3D "
+                "view, the quality histogram, the entity table, the diagnostics marked)");
   m->add_flag("--write-failed", mesh.write_failed, "Write the mesh even when embedding failed (to inspect it)");
 
   // --- info ---------------------------------------------------------------------------------------
