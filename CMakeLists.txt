@@ -12,10 +12,15 @@ endif()
 
 option(HEXEMBED_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HEXEMBED_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(HEXEMBED_BUILD_PYTHON "Build the Python module (python/, pybind11)" ON)
 option(HEXEMBED_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(HEXEMBED_WERROR "Treat warnings as errors" OFF)
 
+# Position-independent code: the Python module (python/) links the static libraries into a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(HexembedDependencies)
 include(HexembedModule)
 
@@ -37,6 +42,10 @@ add_subdirectory(src/hexembed/complete)
 add_subdirectory(src/hexembed/pipeline)
 add_subdirectory(apps/hexembed)
 add_subdirectory(examples)
+if(HEXEMBED_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+include(HexembedPackage)  # cmake --install: libraries, headers, hexembed-config.cmake (hexembed::hexembed)
 
 if(HEXEMBED_BUILD_TESTS)
   enable_testing()

@@ -1,19 +1,25 @@
 # hexembed_module(NAME DEPS ...): one folder = one module = one static library target `hexembed_<NAME>`,
 # sources are the folder's *.cpp, public headers its *.hpp (included as <hexembed/NAME/x.hpp>).
+# Each module is installed with its headers and exported as hexembed::NAME (cmake/HexembedPackage.cmake).
 function(hexembed_module name)
   cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  file(GLOB hdrs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
+  set(include_dirs $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   if(srcs)
     add_library(hexembed_${name} STATIC ${srcs})
-    target_include_directories(hexembed_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+    target_include_directories(hexembed_${name} PUBLIC ${include_dirs})
     target_link_libraries(hexembed_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
     hexembed_warnings(hexembed_${name})
   else()
     add_library(hexembed_${name} INTERFACE)
-    target_include_directories(hexembed_${name} INTERFACE ${PROJECT_SOURCE_DIR}/src)
+    target_include_directories(hexembed_${name} INTERFACE ${include_dirs})
     target_link_libraries(hexembed_${name} INTERFACE ${ARG_DEPS})
   endif()
   add_library(hexembed::${name} ALIAS hexembed_${name})
+  set_target_properties(hexembed_${name} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS hexembed_${name} EXPORT hexembed-targets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(FILES ${hdrs} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hexembed/${name})
 endfunction()
 
 function(hexembed_warnings target)

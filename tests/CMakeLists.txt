@@ -50,6 +50,23 @@ foreach(t ${cli_tests})
   set_tests_properties(cli.${name} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 endforeach()
 
+# The installed C++ package: cmake --install into a temporary prefix, examples/consumer built against it.
+add_test(NAME package.install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/test_install.sh ${PROJECT_BINARY_DIR}
+         ${PROJECT_SOURCE_DIR} $<TARGET_FILE:hexembed>)
+set_tests_properties(package.install PROPERTIES LABELS package TIMEOUT 600)
+
+# Python tests (tests/python/test_*.py, unittest) with Debian's python3: the module (python/) from the build
+# tree, and the clients that read what it writes (CalculiX, ParaView, meshio, gmsh, a headless browser). A file
+# whose client program is absent exits 77: skipped, with a message.
+if(HEXEMBED_BUILD_PYTHON)
+  file(GLOB py_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(t ${py_tests})
+    get_filename_component(name ${t} NAME_WE)
+    add_test(NAME python.${name} COMMAND ${Python_EXECUTABLE} ${t})
+    set_tests_properties(python.${name} PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;HEXEMBED_CLI=$<TARGET_FILE:hexembed>;HEXEMBED_SOURCE_DIR=${PROJECT_SOURCE_DIR};HEXEMBED_SHARED_DIR=${HEXEMBED_SHARED_DIR}")
+  endforeach()
+endif()
 
 # Fuzz replay: one binary per tests/fuzz/fuzz_<name>.cpp, run over tests/fuzz/seeds/<name>/ as a ctest.
 file(GLOB fuzz_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.cpp)
