@@ -8,8 +8,14 @@ packages=(
   libocct-ocaf-dev libocct-visualization-dev libocct-data-exchange-dev
   libembree-dev libexodusii-dev libeigen3-dev libtbb-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the Python module (python/): pybind11 and Python's headers; numpy at run time
+  pybind11-dev python3-pybind11 python3-dev python3-numpy
+  # the HTML report inlines three.js and Chart.js from these (read when a report is written)
+  libjs-three libjs-chart.js
   # test oracles (never linked): gmsh's Python module, numpy, scipy, netCDF4, meshio
-  gmsh python3-gmsh python3-numpy python3-scipy python3-netcdf4 python3-meshio
+  gmsh python3-gmsh python3-scipy python3-netcdf4 python3-meshio
+  # real clients in the suite: CalculiX solves the INP decks, ParaView reads .exo/.vtu, Chromium opens the report
+  calculix-ccx python3-paraview chromium
 )
 missing=()
 for p in "${packages[@]}"; do
