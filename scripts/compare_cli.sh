@@ -86,6 +86,7 @@ for model in "$shared"/paper/*.step; do
   compare "$m-final" "msh" "$model" --cells 20
 done
 compare asi_box-default "msh exo inp vtu" "$shared/visible/asi_box-corner-cut-fillet.stp"
+compare asi_box-default-base "msh" "$shared/visible/asi_box-corner-cut-fillet.stp" --stage base
 compare asi_obstructed-hole-default "msh" "$shared/visible/asi_obstructed-hole.step"
 compare c2d_two_joined_cubes-default "msh exo" "$shared/visible/c2d_test_two_joined_cubes.brep"
 compare cino_cube_minus_sphere-default "msh" "$shared/visible/cino_cube_minus_sphere.obj"
