@@ -60,6 +60,16 @@ def require_program(name):
     return path
 
 
+def require_module(test, name):
+    """The Python module `name`, or `test` (a TestCase) skipped with a message when it is not installed (the
+    README's install command installs every module the tests read files with)."""
+    import importlib
+    try:
+        return importlib.import_module(name)
+    except ImportError:
+        test.skipTest(f"Python module {name} not found (the README's install command installs it)")
+
+
 def main():
     """unittest.main, exiting SKIP when every test was skipped."""
     prog = unittest.main(exit=False, verbosity=2)

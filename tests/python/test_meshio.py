@@ -40,7 +40,7 @@ class Readers(unittest.TestCase):
         support.shutil.rmtree(cls.dir, ignore_errors=True)
 
     def read(self, ext):
-        import meshio
+        meshio = support.require_module(self, "meshio")
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             return meshio.read(os.path.join(self.dir, "m." + ext))
@@ -94,7 +94,7 @@ class Readers(unittest.TestCase):
         self.assertTrue(np.allclose(r.cell_data["scaled_jacobian"][blocks["hexahedron"]], self.m.scaled_jacobian))
 
     def test_gmsh(self):
-        import gmsh
+        gmsh = support.require_module(self, "gmsh")
         gmsh.initialize(["gmsh"], readConfigFiles=False)
         self.addCleanup(gmsh.finalize)
         gmsh.option.setNumber("General.Terminal", 0)

@@ -115,6 +115,7 @@ class PyramidMesh(unittest.TestCase):
             self.m.write(path, inp_element="C3D20")
 
     def test_to_meshio(self):
+        support.require_module(self, "meshio")
         mm = self.m.to_meshio()
         m = self.m
         self.assertEqual([c.type for c in mm.cells], ["hexahedron", "quad", "line", "vertex"])
@@ -148,6 +149,7 @@ class CadNames(unittest.TestCase):
             text = f.read()
         for name in faces:
             self.assertIn(f"*SURFACE, TYPE=ELEMENT, NAME={name}\n", text)
+        support.require_module(self, "meshio")  # the last check: the ones above ran
         self.assertEqual(set(faces) - set(m.to_meshio().cell_sets), set())
 
 

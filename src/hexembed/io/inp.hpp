@@ -26,7 +26,7 @@ InpElement parse_inp_element(std::string_view name);
 
 /// Options of `write_inp`.
 struct InpOptions {
-  InpElement element = InpElement::C3D8;
+  InpElement element = InpElement::C3D8;  ///< the TYPE of every *ELEMENT block
   /// Also a node set per surface (every node of its quads), named as the surface (Abaqus and CalculiX
   /// keep node sets and surfaces apart), or "<name>_nodes" where that is a curve's or vertex's node set:
   /// what *BOUNDARY and *CLOAD take (they take no element surface).

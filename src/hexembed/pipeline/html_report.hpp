@@ -18,6 +18,7 @@ namespace hexembed {
 /// Where `write_html_report` finds the libraries it inlines (Debian's paths by default).
 struct HtmlReportOptions {
   std::filesystem::path three_js = "/usr/share/javascript/three/three.min.js";  ///< libjs-three (r111)
+  /// libjs-three's mouse orbit, pan and zoom of the view (THREE.OrbitControls)
   std::filesystem::path orbit_controls_js = "/usr/share/javascript/three/examples/js/controls/OrbitControls.js";
   std::filesystem::path chart_js = "/usr/share/javascript/chart.js/chart.min.js";  ///< libjs-chart.js (3.x)
 };
