@@ -3,7 +3,9 @@
 #   PYTHONPATH=build/python /usr/bin/python3 -c "import hexembed"
 # finds it in the build tree; installed into <prefix>/${HEXEMBED_PYTHON_INSTALL_DIR}/hexembed.
 set(HEXEMBED_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/hexembed)
-pybind11_add_module(hexembed_python MODULE module.cpp keywords.cpp hooks.cpp result.cpp)
+# NO_EXTRAS: no link-time optimisation (the static libraries it links are not LTO objects, and GCC's LTO
+# link warned about its serial LTRANS jobs) and no stripping.
+pybind11_add_module(hexembed_python MODULE NO_EXTRAS module.cpp keywords.cpp hooks.cpp result.cpp)
 target_link_libraries(hexembed_python PRIVATE hexembed::pipeline)
 target_compile_definitions(hexembed_python PRIVATE HEXEMBED_VERSION="${PROJECT_VERSION}")
 hexembed_warnings(hexembed_python)

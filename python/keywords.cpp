@@ -54,8 +54,8 @@ Keyword field(std::string name, T MeshOptions::*member, std::string doc, std::op
 
 /// A field holding one of a few names (method, stage, pillow).
 template <class E>
-Keyword named(std::string name, E MeshOptions::*member, E (*parse)(std::string_view), std::string_view (*name_of)(E),
-              std::string doc) {
+Keyword named(const std::string& name, E MeshOptions::*member, E (*parse)(std::string_view),
+              std::string_view (*name_of)(E), std::string doc) {
   Keyword k{name, std::move(doc), {}, {}};
   k.set = [member, parse, name](MeshOptions& o, py::handle v) {
     o.*member = parse(cast_to<std::string>(v, name, "a string"));

@@ -67,7 +67,8 @@ void register_exceptions(py::module_& m) {
   py::register_exception<ResourceError>(m, "ResourceError", PyExc_RuntimeError);
   py::register_exception<Cancelled>(m, "Cancelled", PyExc_RuntimeError);
   // InvalidInput is a std::invalid_argument, which pybind11 raises as ValueError with its message.
-  py::register_exception_translator([](std::exception_ptr p) {
+  // By value: pybind11 takes a void (*)(std::exception_ptr).
+  py::register_exception_translator([](std::exception_ptr p) {  // NOLINT(performance-unnecessary-value-param)
     try {
       if (p) std::rethrow_exception(p);
     } catch (const IOError& e) {

@@ -115,30 +115,31 @@ void bind_result(py::module_& m, py::handle failed) {
                            "verdict and the diagnostics. Arrays are read-only numpy views; ids are 0-based.");
   // The mesh.
   c.def_property_readonly(
-      "nodes", [](py::object s) { return rows_view<double, 3>(of(s).mesh.nodes, s); }, "(N, 3) float64: coordinates");
+      "nodes", [](const py::object& s) { return rows_view<double, 3>(of(s).mesh.nodes, s); },
+      "(N, 3) float64: coordinates");
   c.def_property_readonly(
-      "node_owner", [](py::object s) { return node_owner(of(s).mesh); },
+      "node_owner", [](const py::object& s) { return node_owner(of(s).mesh); },
       "(N, 2) int32: per node the dimension (0-3, -1 none) and id of the lowest-dimensional entity it lies on");
   c.def_property_readonly(
-      "hexes", [](py::object s) { return rows_view<Index, 8>(of(s).mesh.hexes, s); },
+      "hexes", [](const py::object& s) { return rows_view<Index, 8>(of(s).mesh.hexes, s); },
       "(H, 8) int32: node ids per hex (VTK and Gmsh corner order)");
   c.def_property_readonly(
-      "hex_volume", [](py::object s) { return vector_view(of(s).mesh.hex_volume, s); },
+      "hex_volume", [](const py::object& s) { return vector_view(of(s).mesh.hex_volume, s); },
       "(H,) int32: the volume of each hex");
   c.def_property_readonly(
-      "quads", [](py::object s) { return rows_view<Index, 4>(of(s).mesh.quads, s); },
+      "quads", [](const py::object& s) { return rows_view<Index, 4>(of(s).mesh.quads, s); },
       "(Q, 4) int32: boundary and interface quads, normals out of their surface's inner volume");
   c.def_property_readonly(
-      "quad_surface", [](py::object s) { return vector_view(of(s).mesh.quad_surface, s); },
+      "quad_surface", [](const py::object& s) { return vector_view(of(s).mesh.quad_surface, s); },
       "(Q,) int32: the surface of each quad");
   c.def_property_readonly(
-      "lines", [](py::object s) { return rows_view<Index, 2>(of(s).mesh.lines, s); },
+      "lines", [](const py::object& s) { return rows_view<Index, 2>(of(s).mesh.lines, s); },
       "(L, 2) int32: mesh edges on curves");
   c.def_property_readonly(
-      "line_curve", [](py::object s) { return vector_view(of(s).mesh.line_curve, s); },
+      "line_curve", [](const py::object& s) { return vector_view(of(s).mesh.line_curve, s); },
       "(L,) int32: the curve of each line");
   c.def_property_readonly(
-      "vertex_nodes", [](py::object s) { return vector_view(of(s).mesh.vertex_node, s); },
+      "vertex_nodes", [](const py::object& s) { return vector_view(of(s).mesh.vertex_node, s); },
       "(V,) int32: per B-Rep vertex its node (-1: not captured)");
   c.def_property_readonly(
       "names", [](const MeshResult& r) { return cad_names(r.mesh.topology); },
@@ -165,13 +166,13 @@ void bind_result(py::module_& m, py::handle failed) {
   c.def_property_readonly(
       "placement", [](const MeshResult& r) { return r.placement; }, "the grid placement that gave the mesh (0-3)");
   c.def_property_readonly(
-      "scaled_jacobian", [](py::object s) { return vector_view(of(s).quality.scaled_jacobian, s); },
+      "scaled_jacobian", [](const py::object& s) { return vector_view(of(s).quality.scaled_jacobian, s); },
       "(H,) float64: Verdict's scaled Jacobian per hex");
   c.def_property_readonly(
-      "condition", [](py::object s) { return vector_view(of(s).quality.condition, s); },
+      "condition", [](const py::object& s) { return vector_view(of(s).quality.condition, s); },
       "(H,) float64: condition number per hex (inf when inverted)");
   c.def_property_readonly(
-      "edge_ratio", [](py::object s) { return vector_view(of(s).quality.edge_ratio, s); }, "(H,) float64");
+      "edge_ratio", [](const py::object& s) { return vector_view(of(s).quality.edge_ratio, s); }, "(H,) float64");
   c.def_property_readonly(
       "quality", [](const MeshResult& r) { return to_python(r.report.data().at("quality")); },
       "the quality summary: min/mean scaled Jacobian, max condition, max edge ratio, inverted, sj_histogram");
