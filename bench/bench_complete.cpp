@@ -1,10 +1,11 @@
-// Benchmark: mesh completion (paper section 5: sheets, projection, smoothing and untangling) of a
+// Benchmark: mesh completion (paper section 5: sheets, projection, untangling and quality) of a
 // base mesh of a million hexes or more (target: under 60 s on 2 cores). Models: the generated
 // cylinder (closed curves, a curved surface, two planes; 128 cells along its longest side: 1.6M
 // base hexes) and the generated L-bracket of the quick start (a hole, a fillet, concave curves;
 // 180 cells: about 1M base hexes) and the 4-valent pyramid (230 cells, about 1M base hexes; its
-// base corners keep the smoothing busy below the 0.3 target). Prints the hex counts, seconds, the
-// worst and mean scaled Jacobian reached, smoothing sweeps and peak memory.
+// base corners keep the quality phase busy below the 0.3 target). Prints the hex counts, seconds, the
+// worst and mean scaled Jacobian reached, L-BFGS iterations and peak memory. The CAD parts are in
+// bench_complete_parts.cpp.
 #include "hexembed/cad/generate.hpp"
 #include "hexembed/complete/complete.hpp"
 #include "hexembed/core/memory.hpp"
@@ -60,11 +61,13 @@ void run(benchmark::State& state, const char* name, std::int64_t cells) {
   state.counters["final_hexes"] = static_cast<double>(hexes);
   state.counters["min_sj"] = mq.min_scaled_jacobian;
   state.counters["mean_sj"] = mq.mean_scaled_jacobian;
-  state.counters["sweeps"] = r.smooth.iterations;
-  std::printf("%s: completion of %d base hexes -> %d hexes: %.1f s (target < 60 s); scaled Jacobian min %.3f mean "
-              "%.3f; %d smoothing sweeps; peak memory %.0f MB\n",
-              name, b.mesh.num_hexes(), hexes, seconds, mq.min_scaled_jacobian, mq.mean_scaled_jacobian,
-              r.smooth.iterations, static_cast<double>(peak_memory_bytes()) / 1e6);
+  state.counters["iterations"] = static_cast<double>(r.smooth.iterations);
+  std::printf("%s: completion of %d base hexes -> %d hexes: %.1f s (target < 60 s; sheets %.1f, projection %.1f, "
+              "untangling %.1f, quality %.1f); scaled Jacobian min %.3f mean %.3f; %lld L-BFGS iterations; peak memory "
+              "%.0f MB\n",
+              name, b.mesh.num_hexes(), hexes, seconds, r.seconds.pillow, r.seconds.project, r.seconds.untangle,
+              r.seconds.quality, mq.min_scaled_jacobian, mq.mean_scaled_jacobian,
+              static_cast<long long>(r.smooth.iterations), static_cast<double>(peak_memory_bytes()) / 1e6);
 }
 
 void BM_CompleteCylinder(benchmark::State& state) { run(state, "cylinder", 128); }

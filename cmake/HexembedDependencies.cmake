@@ -14,6 +14,14 @@ if(NOT CLI11_FOUND)
   target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
 endif()
 find_package(embree 3 REQUIRED)
+# LBFGS++ (liblbfgspp-dev) is header-only and has no CMake config: its headers found by hand.
+find_path(LBFGSPP_INCLUDE_DIR LBFGSpp/Param.h REQUIRED)
+if(NOT EXISTS "${LBFGSPP_INCLUDE_DIR}/LBFGS.h")
+  message(FATAL_ERROR "LBFGSpp/Param.h found in ${LBFGSPP_INCLUDE_DIR} but not LBFGS.h: install liblbfgspp-dev")
+endif()
+add_library(hexembed_lbfgspp INTERFACE)
+target_include_directories(hexembed_lbfgspp SYSTEM INTERFACE ${LBFGSPP_INCLUDE_DIR})
+target_link_libraries(hexembed_lbfgspp INTERFACE Eigen3::Eigen)
 
 # OpenCASCADE 7.6: the config is used without COMPONENTS; its include dir is added by hand.
 find_package(OpenCASCADE REQUIRED)

@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   libocct-ocaf-dev libocct-visualization-dev libocct-data-exchange-dev
-  libembree-dev libexodusii-dev libeigen3-dev libtbb-dev libcli11-dev nlohmann-json3-dev libfmt-dev
+  libembree-dev libexodusii-dev libeigen3-dev liblbfgspp-dev libtbb-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # test oracles (never linked): gmsh's Python module, numpy, scipy, netCDF4, meshio
   gmsh python3-gmsh python3-numpy python3-scipy python3-netcdf4 python3-meshio

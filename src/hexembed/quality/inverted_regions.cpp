@@ -11,14 +11,19 @@
 
 namespace hexembed {
 
-std::vector<InvertedRegion> inverted_regions(const HexMesh& mesh, const std::vector<double>& scaled_jacobian) {
+namespace {
+
+/// The regions of the hexes for which `bad(scaled Jacobian)` holds; `what` names the caller.
+template <class Bad>
+std::vector<InvertedRegion> regions_of(const HexMesh& mesh, const std::vector<double>& scaled_jacobian, Bad is_bad,
+                                       const char* what) {
   if (scaled_jacobian.size() != mesh.hexes.size())
-    throw std::invalid_argument("inverted_regions: " + std::to_string(scaled_jacobian.size()) +
+    throw std::invalid_argument(std::string(what) + ": " + std::to_string(scaled_jacobian.size()) +
                                 " scaled Jacobians for " + std::to_string(mesh.hexes.size()) + " hexes");
-  // Step 1: the inverted hexes, joined when they share a node.
+  // Step 1: the bad hexes, joined when they share a node.
   std::vector<Index> bad;
   for (std::size_t h = 0; h < mesh.hexes.size(); ++h)
-    if (scaled_jacobian[h] <= 0.0) bad.push_back(static_cast<Index>(h));
+    if (is_bad(scaled_jacobian[h])) bad.push_back(static_cast<Index>(h));
   DisjointSets sets(bad.size());
   std::unordered_map<Index, Index> first_at;  // node -> first inverted hex (position in `bad`) using it
   for (std::size_t i = 0; i < bad.size(); ++i)
@@ -39,7 +44,10 @@ std::vector<InvertedRegion> inverted_regions(const HexMesh& mesh, const std::vec
     std::map<Index, int> volumes;
     std::map<std::pair<Dim, Index>, int> owners;  // B-Rep owner (vertices first) -> node count
     for (Index h : hexes) {
-      reg.worst = std::min(reg.worst, scaled_jacobian[static_cast<std::size_t>(h)]);
+      if (reg.worst_hex == kNone || scaled_jacobian[static_cast<std::size_t>(h)] < reg.worst) {
+        reg.worst = scaled_jacobian[static_cast<std::size_t>(h)];
+        reg.worst_hex = h;
+      }
       ++volumes[mesh.hex_volume[static_cast<std::size_t>(h)]];
       Vec3 c = Vec3::Zero();
       for (Index n : mesh.hexes[static_cast<std::size_t>(h)]) {
@@ -77,6 +85,17 @@ std::vector<InvertedRegion> inverted_regions(const HexMesh& mesh, const std::vec
   sorted.reserve(order.size());
   for (std::size_t i : order) sorted.push_back(out[i]);
   return sorted;
+}
+
+}  // namespace
+
+std::vector<InvertedRegion> inverted_regions(const HexMesh& mesh, const std::vector<double>& scaled_jacobian) {
+  return regions_of(mesh, scaled_jacobian, [](double v) { return v <= 0.0; }, "inverted_regions");
+}
+
+std::vector<InvertedRegion> low_quality_regions(const HexMesh& mesh, const std::vector<double>& scaled_jacobian,
+                                                double below) {
+  return regions_of(mesh, scaled_jacobian, [below](double v) { return v < below; }, "low_quality_regions");
 }
 
 }  // namespace hexembed
