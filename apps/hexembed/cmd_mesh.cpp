@@ -54,6 +54,7 @@ MeshOptions mesh_options(const MeshCommand& cmd, const CommonOptions& common, Pr
   o.stage = parse_stage(cmd.stage);
   o.pillow = parse_pillow(cmd.pillow);
   o.progress = bar.hook();
+  o.on_status = [&bar](const std::string& s) { bar.set_detail(s); };
   o.on_note = [&common](const MeshNote& n) {
     say(common, (n.kind == MeshNote::Kind::Resolution ? "hexembed: " : "hexembed: note: ") + n.text);
   };
@@ -103,10 +104,21 @@ void print_embedding_failed(const MeshResult& r) {
 void print_completion(const MeshResult& r, const MeshCommand& cmd, const CommonOptions& common) {
   const CompleteReport& cr = *r.completion;
   say(common,
-      fmt::format("hexembed: completed: {} sheet hexes; smoothing {} sweeps, worst scaled Jacobian {:.3f} -> "
-                  "{:.3f} ({} the target {})",
+      fmt::format("hexembed: completed in {:.1f} s (sheets {:.1f}, projection {:.1f}, untangling {:.1f}, quality "
+                  "{:.1f}): {} sheet hexes; {} L-BFGS iterations, worst scaled Jacobian {:.3f} -> {:.3f} ({} the "
+                  "target {})",
+                  cr.seconds.total, cr.seconds.pillow, cr.seconds.project, cr.seconds.untangle, cr.seconds.quality,
                   cr.pillow.new_hexes, cr.smooth.iterations, cr.smooth.initial_min, r.quality.min_scaled_jacobian,
                   cr.smooth.reached ? "reached" : "below", cmd.options.min_quality));
+  constexpr std::size_t kShown = 4;
+  for (std::size_t i = 0; i < std::min(cr.low_quality.size(), kShown); ++i)
+    say(common, fmt::format("hexembed: below {}: {} hex{} around {} (worst {:.3f}): {}", cmd.options.min_quality,
+                            cr.low_quality[i].where.hexes, cr.low_quality[i].where.hexes == 1 ? "" : "es",
+                            point_str(cr.low_quality[i].where.centre), cr.low_quality[i].where.worst,
+                            cr.low_quality[i].reason));
+  if (cr.low_quality.size() > kShown)
+    say(common, fmt::format("hexembed: {} more regions below {} in the report", cr.low_quality.size() - kShown,
+                            cmd.options.min_quality));
   if (!std::isnan(cr.first_attempt_min))
     say(common, fmt::format("hexembed: note: hexes stayed inverted (worst {:.3f}); completed again with the guarded "
                             "interior relaxation, {}",

@@ -24,16 +24,28 @@ void ProgressBar::update(std::string_view stage, double fraction) {
   if (stage != stage_) {
     finish();
     stage_ = std::string(stage);
+    detail_.clear();
     stage_start_ = now;
   }
+  fraction_ = std::clamp(fraction, 0.0, 1.0);
   if (now - stage_start_ < std::chrono::seconds(1)) return;
   if (shown_ && now - last_draw_ < std::chrono::milliseconds(100) && fraction < 1.0) return;
-  last_draw_ = now;
+  draw();
+}
+
+void ProgressBar::set_detail(std::string detail) {
+  if (!enabled_) return;
+  detail_ = std::move(detail);
+  if (std::chrono::steady_clock::now() - stage_start_ >= std::chrono::seconds(1)) draw();
+}
+
+void ProgressBar::draw() {
+  last_draw_ = std::chrono::steady_clock::now();
   constexpr int kWidth = 30;
-  const int filled = static_cast<int>(std::clamp(fraction, 0.0, 1.0) * kWidth);
+  const int filled = static_cast<int>(fraction_ * kWidth);
   std::string bar(static_cast<std::size_t>(filled), '#');
   bar.resize(kWidth, '.');
-  std::fputs(fmt::format("\r{:<18} [{}] {:3.0f}%", stage_, bar, 100.0 * std::clamp(fraction, 0.0, 1.0)).c_str(), stderr);
+  std::fputs(fmt::format("\r{:<18} [{}] {:3.0f}% {}\033[K", stage_, bar, 100.0 * fraction_, detail_).c_str(), stderr);
   std::fflush(stderr);
   shown_ = true;
 }

@@ -19,12 +19,18 @@ class ProgressBar {
   ProgressFn hook();
   /// Clears the bar line if one is shown.
   void finish();
+  /// What the current stage has reached (e.g. inverted hexes and the worst quality), shown after
+  /// its bar until the stage changes.
+  void set_detail(std::string detail);
 
  private:
   void update(std::string_view stage, double fraction);
+  void draw();
   bool enabled_;
   bool shown_ = false;
   std::string stage_;
+  std::string detail_;
+  double fraction_ = 0.0;
   std::chrono::steady_clock::time_point stage_start_;
   std::chrono::steady_clock::time_point last_draw_;
 };

@@ -52,7 +52,7 @@ struct MeshOptions {
   MeshStage stage = MeshStage::Final;
   PillowMode pillow = PillowMode::Curves;  ///< final stage: the boundary sheets (complete.hpp)
   double min_quality = 0.3;                ///< final stage: smoothing stops when every hex has this scaled Jacobian
-  int max_iterations = 120;                ///< final stage: most smoothing sweeps
+  int max_iterations = 40;  ///< final stage: most optimisation rounds per region and phase (OptimizeOptions)
   bool align = false;  ///< rotate the model to its tightest bounding box first (the grid does not move)
   /// Centre the grid on the model's box; by default grid planes pass through the most B-Rep vertices
   /// and the other placements are tried when that one fails (placements.hpp).
@@ -73,6 +73,10 @@ struct MeshOptions {
   std::function<bool()> cancel;
   /// Called with each note as the run makes it (they are also in MeshResult::notes). May be empty.
   std::function<void(const MeshNote&)> on_note;
+  /// Called during long phases of the final stage (untangling, quality optimisation) with what
+  /// they have reached so far, e.g. "12 inverted, worst SJ -0.021, energy 3.1e+04", on the
+  /// calling thread. May be empty.
+  std::function<void(const std::string&)> on_status;
 };
 
 /// "embed", "inout-inside", "inout-intersect" (the names `hexembed mesh --method` takes).

@@ -62,7 +62,7 @@ class PlacementScan {
       keep_failure(std::move(at));
     if (hopeless) return true;
     if (!clean && !last) return false;
-    return complete_valid(last);
+    return complete_valid();
   }
 
   /// The attempt chosen, else the best failure.
@@ -84,26 +84,22 @@ class PlacementScan {
     if (!best_failure_ || better_attempt(at, *best_failure_)) best_failure_ = std::move(at);
   }
 
-  /// The valid base meshes so far, fewest off their geometry first: completed (final stage) until
-  /// one has no inverted hex, which is chosen. True when one was.
-  bool complete_valid(bool last) {
+  /// The valid base meshes so far: the one with the fewest entities off their geometry (the first
+  /// on a tie) is chosen and completed (final stage). No other placement is meshed for the final
+  /// stage: the global untangling (complete/optimize.hpp) works on that base mesh, and a run that
+  /// still keeps inverted hexes fails with them. False when there is none.
+  bool complete_valid() {
+    if (valid_.empty()) return false;
+    auto best = valid_.begin();
     if (compare_geometry_)
-      std::stable_sort(valid_.begin(), valid_.end(), [](const PlacementAttempt& x, const PlacementAttempt& y) {
+      best = std::min_element(valid_.begin(), valid_.end(), [](const PlacementAttempt& x, const PlacementAttempt& y) {
         return x.off_geometry() < y.off_geometry();
       });
-    for (PlacementAttempt& v : valid_) {
-      if (run_.options().stage == MeshStage::Final && v.embedding.ok() && v.verify.ok()) complete_attempt(run_, v);
-      if (v.ok) {
-        chosen_ = std::move(v);
-        break;
-      }
-      if (!last)
-        run_.note(MeshNote::Kind::Placement, "hexes stayed inverted after completion on that grid; trying another",
-                  v.placement);
-      keep_failure(std::move(v));
-    }
+    if (run_.options().stage == MeshStage::Final && best->embedding.ok() && best->verify.ok())
+      complete_attempt(run_, *best);
+    chosen_ = std::move(*best);
     valid_.clear();
-    return chosen_.has_value();
+    return true;
   }
 
   MeshRun& run_;

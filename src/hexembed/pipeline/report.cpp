@@ -90,14 +90,42 @@ json inverted_regions(const MeshResult& r) {
   });
 }
 
+/// Where hexes stay below the quality target, and why (complete/diagnose.hpp).
+json low_quality(const CompleteReport& c) {
+  return array_of(c.low_quality, [](const LowQualityRegion& r) -> json {
+    return {{"volume", r.where.volume},
+            {"hexes", r.where.hexes},
+            {"worst_scaled_jacobian", r.where.worst},
+            {"worst_hex", r.where.worst_hex},
+            {"centre", point(r.where.centre)},
+            {"at", entity_name(r.where.at.dim, r.where.at.id)},
+            {"reason", r.reason}};
+  });
+}
+
 json completion(const CompleteReport& c) {
+  const OptimizeReport& o = c.smooth;
   json j = {{"pillow_hexes", c.pillow.new_hexes},
             {"max_vertex_move", c.project.max_vertex_move},
             {"max_curve_move", c.project.max_curve_move},
             {"max_surface_move", c.project.max_surface_move},
-            {"smoothing_sweeps", c.smooth.iterations},
-            {"initial_min_scaled_jacobian", c.smooth.initial_min},
-            {"reached_min_quality", c.smooth.reached},
+            {"initial_min_scaled_jacobian", o.initial_min},
+            {"initial_inverted", o.initial_inverted},
+            {"reached_min_quality", o.reached},
+            {"optimisation",
+             {{"regions", o.regions},
+              {"free_nodes", o.free_nodes},
+              {"lbfgs_iterations", o.iterations},
+              {"energy_evaluations", o.evaluations},
+              {"untangle_rounds", o.untangle_rounds},
+              {"quality_rounds", o.quality_rounds}}},
+            {"seconds",
+             {{"sheets", c.seconds.pillow},
+              {"projection", c.seconds.project},
+              {"untangle", c.seconds.untangle},
+              {"quality", c.seconds.quality},
+              {"total", c.seconds.total}}},
+            {"below_min_quality", low_quality(c)},
             {"notes", c.project.notes},
             {"guarded_relaxation", c.guarded}};
   if (!std::isnan(c.first_attempt_min)) j["first_attempt_min_scaled_jacobian"] = c.first_attempt_min;

@@ -208,7 +208,7 @@ TEST(MeshModel, TheCancelHookStopsTheRunWithCancelled) {
   EXPECT_GT(reports.load(), 3);
   // A progress hook that returns false cancels too.
   o.cancel = {};
-  o.progress = [](std::string_view stage, double) { return stage.find("smooth") == std::string_view::npos; };
+  o.progress = [](std::string_view stage, double) { return stage.find("quality") == std::string_view::npos; };
   EXPECT_THROW(mesh_model(b, o), Cancelled);
 }
 

@@ -43,7 +43,9 @@ TEST(ReportFigures, DescribeAFinalMeshAsItIs) {
   EXPECT_EQ(std::accumulate(counts.begin(), counts.end(), std::int64_t{0}), r.mesh.num_hexes());
   ASSERT_TRUE(j.contains("completion"));
   EXPECT_EQ(j["completion"]["pillow_hexes"], r.completion->pillow.new_hexes);
-  EXPECT_EQ(j["completion"]["smoothing_sweeps"], r.completion->smooth.iterations);
+  EXPECT_EQ(j["completion"]["optimisation"]["lbfgs_iterations"], r.completion->smooth.iterations);
+  EXPECT_DOUBLE_EQ(j["completion"]["seconds"]["total"].get<double>(), r.completion->seconds.total);
+  EXPECT_EQ(j["completion"]["below_min_quality"].size(), r.completion->low_quality.size());
   EXPECT_EQ(j["completion"].contains("first_attempt_min_scaled_jacobian"),
             !std::isnan(r.completion->first_attempt_min));
   EXPECT_TRUE(j["diagnostics"].empty());
