@@ -1,19 +1,16 @@
 // Benchmark: mesh completion (paper section 5: sheets, projection, untangling and quality
 // optimisation) of three visible CAD parts at the default resolution, whose base meshes have
 // 0.5 to 2 million hexes: gmsh_mambo_s34 (0.53M), gmsh_Angled (0.97M), nist_ftc_09 (1.76M).
-// Target (issue 15): under 60 s per million hexes on 2 cores. The base mesh is made as
-// `hexembed mesh` makes its first grid placement (the automatic cell size, grid planes through the
-// B-Rep vertices) and projected onto a tessellation of 0.02 cells, as the CLI does. Prints per
+// Target (issue 15): under 60 s per million hexes on 2 cores. The base mesh is made by the
+// library's pipeline as `hexembed mesh --stage base` makes it (the automatic cell size, the grid
+// placement it chooses) and projected onto a tessellation of 0.02 cells, as the final stage does. Prints per
 // part the hex counts, the wall time per phase, the time per million final hexes, the CPU time
 // (the machine may be shared: wall time alone says little then), the worst and mean scaled
 // Jacobian and the peak memory. Skips a part whose model is absent (../shared/models/visible).
-#include "hexembed/brep/measure.hpp"
 #include "hexembed/cad/import.hpp"
 #include "hexembed/complete/complete.hpp"
 #include "hexembed/core/memory.hpp"
-#include "hexembed/embed/embed_features.hpp"
-#include "hexembed/embed/resolution.hpp"
-#include "hexembed/mesh/from_embedding.hpp"
+#include "hexembed/pipeline/mesh_model.hpp"
 #include "hexembed/quality/mesh_quality.hpp"
 
 #include <benchmark/benchmark.h>
@@ -36,34 +33,20 @@ double cpu_seconds() {
          1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
 }
 
-/// The base mesh of the CLI's first grid placement, and the B-Rep to project onto.
+/// The base mesh of `hexembed mesh --stage base` (the library's pipeline), and the B-Rep to project onto.
 struct Part {
-  BRep brep;        ///< as imported (the embedding's geometry)
-  BRep fine;        ///< re-tessellated at 0.02 cells (the projection's)
+  BRep fine;  ///< re-tessellated at 0.02 cells (the projection's)
   HexMesh base;
 };
 
 Part make_part(const std::filesystem::path& model) {
   Part out;
-  out.brep = import_model(model);
-  const BRepQuery q(out.brep);
-  GridOptions go;
-  for (VertexId v = 0; v < out.brep.num_vertices(); ++v) go.plane_points.push_back(out.brep.vertex_point(v));
-  ResolutionOptions ro;
-  ro.plane_points = go.plane_points;
-  go.cell_size = choose_resolution(measure_brep(out.brep, q), ro).cell_size;
-  std::vector<Vec3> used;  // the points of the B-Rep's triangles, as the CLI places its grid
-  std::vector<char> seen(out.brep.points.size(), 0);
-  for (const Surface& s : out.brep.surfaces)
-    for (const Triangle& t : s.triangles)
-      for (Index p : t) seen[static_cast<std::size_t>(p)] = 1;
-  for (std::size_t i = 0; i < seen.size(); ++i)
-    if (seen[i]) used.push_back(out.brep.points[i]);
-  Embedding emb(make_grid(used, {}, go));
-  embed_features(q, emb);
-  out.base = mesh_from_embedding(out.brep, emb);
-  ImportOptions fo;
-  fo.deflection = 0.02 * emb.grid().spacing();
+  MeshOptions o;
+  o.stage = MeshStage::Base;
+  MeshResult r = mesh_model(model, o);
+  out.base = std::move(r.mesh);
+  ImportOptions fo = import_options(o);
+  fo.deflection = 0.02 * r.grid.spacing();
   out.fine = import_model(model, fo);
   return out;
 }

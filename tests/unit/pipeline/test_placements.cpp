@@ -131,6 +131,24 @@ TEST(ChoosePlacement, OnlyTheRequestedPlacementRuns) {
   EXPECT_EQ(s.attempts(), 1);
 }
 
+// Issue 15: a valid base mesh is completed once; hexes left inverted fail the run on that grid
+// instead of sending the scan to another placement (which embeds and completes again).
+TEST(ChoosePlacement, AValidBaseMeshIsCompletedOnceEvenWhenHexesStayInverted) {
+  MeshOptions o;
+  o.pillow = PillowMode::None;  // no sheets and no optimisation: the projected staircase folds
+  o.max_iterations = 0;
+  Scan s(generate_model("lbracket"), 10, o);
+  const PlacementAttempt at = s.scan();
+  ASSERT_GT(at.quality.inverted, 0) << "the premise: hexes stay inverted on the first grid";
+  EXPECT_FALSE(at.ok);
+  EXPECT_EQ(at.placement, 0);
+  EXPECT_TRUE(at.completion.has_value());
+  EXPECT_TRUE(s.run.notes().empty());
+  EXPECT_EQ(s.attempts(), 1);
+  const std::vector<std::string> stages = test::stage_names(s.report);
+  EXPECT_EQ(std::count(stages.begin(), stages.end(), "complete"), 1);
+}
+
 TEST(ChoosePlacement, AHopelessEmbeddingStopsTheScanWithTheFailure) {
   Scan s(generate_model("pyramid7"), 20, base_stage());
   const PlacementAttempt at = s.scan();
