@@ -62,12 +62,13 @@ void run(benchmark::State& state, const char* name, std::int64_t cells) {
   state.counters["min_sj"] = mq.min_scaled_jacobian;
   state.counters["mean_sj"] = mq.mean_scaled_jacobian;
   state.counters["iterations"] = static_cast<double>(r.smooth.iterations);
-  std::printf("%s: completion of %d base hexes -> %d hexes: %.1f s (target < 60 s; sheets %.1f, projection %.1f, "
-              "untangling %.1f, quality %.1f); scaled Jacobian min %.3f mean %.3f; %lld L-BFGS iterations; peak memory "
-              "%.0f MB\n",
-              name, b.mesh.num_hexes(), hexes, seconds, r.seconds.pillow, r.seconds.project, r.seconds.untangle,
-              r.seconds.quality, mq.min_scaled_jacobian, mq.mean_scaled_jacobian,
-              static_cast<long long>(r.smooth.iterations), static_cast<double>(peak_memory_bytes()) / 1e6);
+  std::printf(
+      "%s: completion of %d base hexes -> %d hexes: %.1f s (target < 60 s; sheets %.1f, projection %.1f, "
+      "untangling %.1f, quality %.1f); scaled Jacobian min %.3f mean %.3f; %lld L-BFGS iterations; peak memory "
+      "%.0f MB\n",
+      name, b.mesh.num_hexes(), hexes, seconds, r.seconds.pillow, r.seconds.project, r.seconds.untangle,
+      r.seconds.quality, mq.min_scaled_jacobian, mq.mean_scaled_jacobian, static_cast<long long>(r.smooth.iterations),
+      static_cast<double>(peak_memory_bytes()) / 1e6);
 }
 
 void BM_CompleteCylinder(benchmark::State& state) { run(state, "cylinder", 128); }

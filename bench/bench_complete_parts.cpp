@@ -79,15 +79,15 @@ void run(benchmark::State& state, const char* file) {
   state.counters["final_hexes"] = static_cast<double>(hexes);
   state.counters["s_per_Mhex"] = per_million;
   state.counters["min_sj"] = mq.min_scaled_jacobian;
-  std::printf("%s: completion of %d base hexes -> %d hexes: %.1f s = %.1f s per million hexes (target < 60); CPU %.1f s "
-              "(%.1f s per million)\n  phases: sheets %.1f s, projection %.1f s, untangling %.1f s, quality %.1f s; "
-              "%lld regions, %lld L-BFGS iterations\n  scaled Jacobian min %.3f mean %.3f, %lld inverted; peak "
-              "memory %.0f MB\n",
-              file, part.base.num_hexes(), hexes, seconds, per_million, cpu,
-              cpu / (static_cast<double>(hexes) / 1e6), r.seconds.pillow, r.seconds.project, r.seconds.untangle,
-              r.seconds.quality, static_cast<long long>(r.smooth.regions), static_cast<long long>(r.smooth.iterations),
-              mq.min_scaled_jacobian, mq.mean_scaled_jacobian, static_cast<long long>(mq.inverted),
-              static_cast<double>(peak_memory_bytes()) / 1e6);
+  std::printf(
+      "%s: completion of %d base hexes -> %d hexes: %.1f s = %.1f s per million hexes (target < 60); CPU %.1f s "
+      "(%.1f s per million)\n  phases: sheets %.1f s, projection %.1f s, untangling %.1f s, quality %.1f s; "
+      "%lld regions, %lld L-BFGS iterations\n  scaled Jacobian min %.3f mean %.3f, %lld inverted; peak "
+      "memory %.0f MB\n",
+      file, part.base.num_hexes(), hexes, seconds, per_million, cpu, cpu / (static_cast<double>(hexes) / 1e6),
+      r.seconds.pillow, r.seconds.project, r.seconds.untangle, r.seconds.quality,
+      static_cast<long long>(r.smooth.regions), static_cast<long long>(r.smooth.iterations), mq.min_scaled_jacobian,
+      mq.mean_scaled_jacobian, static_cast<long long>(mq.inverted), static_cast<double>(peak_memory_bytes()) / 1e6);
   std::fflush(stdout);
 }
 

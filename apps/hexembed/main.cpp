@@ -85,7 +85,9 @@ int main(int argc, char** argv) {
                 "final stage: smoothing stops when every hex reaches this scaled Jacobian")
       ->check(CLI::Range(-1.0, 1.0))
       ->capture_default_str();
-  m->add_option("--max-iterations", mesh.options.max_iterations, "final stage: most optimisation rounds (L-BFGS runs, then projection onto the geometry) per region and phase")
+  m->add_option(
+       "--max-iterations", mesh.options.max_iterations,
+       "final stage: most optimisation rounds (L-BFGS runs, then projection onto the geometry) per region and phase")
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
   m->add_flag("--align", mesh.options.align, "Align the model's tightest bounding box with the grid first");

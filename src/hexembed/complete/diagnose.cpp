@@ -67,7 +67,8 @@ void describe(const BRepQuery& q, const HexMesh& mesh, const std::vector<Index>&
   for (std::size_t k = 0; k < 8; ++k) p[k] = mesh.nodes[static_cast<std::size_t>(hex[k])];
   const VolumeId vol = mesh.hex_volume[static_cast<std::size_t>(r.where.worst_hex)];
   double edge = 0.0;
-  for (const auto& e : kHexEdges) edge += (p[static_cast<std::size_t>(e[1])] - p[static_cast<std::size_t>(e[0])]).norm();
+  for (const auto& e : kHexEdges)
+    edge += (p[static_cast<std::size_t>(e[1])] - p[static_cast<std::size_t>(e[0])]).norm();
   const double step = 0.1 * edge / 12.0;
   r.dihedral_deg = kNaN;
   r.curve_angle_deg = kNaN;

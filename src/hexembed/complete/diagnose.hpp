@@ -19,7 +19,7 @@ struct LowQualityRegion {
   /// The owner of the node at the worst corner of the region's worst hex (Dim::None when the
   /// hex's centre frame is its worst: the hex is twisted rather than sheared at a corner).
   EntityRef corner_at{Dim::None, kNone};
-  Index hexes_at_node = 0;   ///< hexes sharing that node
+  Index hexes_at_node = 0;  ///< hexes sharing that node
   /// Degrees: at a curve the dihedral angle between its surfaces inside the volume there; at a
   /// vertex the sharpest such angle along its curves (NaN when not measured).
   double dihedral_deg = 0.0;

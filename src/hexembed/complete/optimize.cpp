@@ -29,12 +29,10 @@ double chi(double d, double eps) {
   return d > 0 ? 0.5 * (d + r) : 0.5 * eps * eps / (r - d);
 }
 
-
 /// The centre frame (Verdict's principal axes) as signs of the 8 corners in each axis; the axes
 /// are divided by 4 so that they are mean edge vectors.
-constexpr std::array<std::array<double, 8>, 3> kCentre = {{{-1, 1, 1, -1, -1, 1, 1, -1},
-                                                           {-1, -1, 1, 1, -1, -1, 1, 1},
-                                                           {-1, -1, -1, -1, 1, 1, 1, 1}}};
+constexpr std::array<std::array<double, 8>, 3> kCentre = {
+    {{-1, 1, 1, -1, -1, 1, 1, -1}, {-1, -1, 1, 1, -1, -1, 1, 1}, {-1, -1, -1, -1, 1, 1, 1, 1}}};
 
 /// The parameters of the frame energy.
 struct EnergyParams {
@@ -63,7 +61,7 @@ double frame_energy(const std::array<Vec3, 3>& j, const EnergyParams& p, std::ar
   const double det = j[0].dot(k[0]);
   const double r = std::sqrt(p.eps * p.eps + det * det);
   const double c = det > 0 ? 0.5 * (det + r) : 0.5 * p.eps * p.eps / (r - det);  // chi(det, eps)
-  const double cd = 0.5 + 0.5 * det / r;                                          // chi'(det)
+  const double cd = 0.5 + 0.5 * det / r;                                         // chi'(det)
   const double ic = 1.0 / c;
   const std::array<double, 3> n2{j[0].squaredNorm(), j[1].squaredNorm(), j[2].squaredNorm()};
   const double t3 = (n2[0] + n2[1] + n2[2]) * (1.0 / 3.0);
@@ -111,7 +109,8 @@ double hex_energy(const std::array<Vec3, 8>& p, double s, const EnergyParams& ep
   j[1] = ((p[3] - p[0]) + (p[2] - p[1]) + (p[7] - p[4]) + (p[6] - p[5])) * q;
   j[2] = ((p[4] - p[0]) + (p[5] - p[1]) + (p[6] - p[2]) + (p[7] - p[3])) * q;
   f += frame_energy(j, ep, gj);
-  for (std::size_t k = 0; k < 8; ++k) g[k] += q * (kCentre[0][k] * gj[0] + kCentre[1][k] * gj[1] + kCentre[2][k] * gj[2]);
+  for (std::size_t k = 0; k < 8; ++k)
+    g[k] += q * (kCentre[0][k] * gj[0] + kCentre[1][k] * gj[1] + kCentre[2][k] * gj[2]);
   return f;
 }
 
@@ -199,7 +198,8 @@ std::vector<Component> make_components(const HexMesh& mesh, const Csr& hexes_of,
     if (!energy_hex[h]) continue;
     for (Index w : mesh.hexes[h])
       if (root[static_cast<std::size_t>(w)] != kNone) {
-        out[static_cast<std::size_t>(index_of[static_cast<std::size_t>(find(w))])].hexes.push_back(static_cast<Index>(h));
+        out[static_cast<std::size_t>(index_of[static_cast<std::size_t>(find(w))])].hexes.push_back(
+            static_cast<Index>(h));
         break;
       }
   }
@@ -268,7 +268,8 @@ class Problem {
     for (std::size_t s = 0; s < hex_.size(); ++s) {
       const auto p = points(s);
       double len = 0.0;
-      for (const auto& e : kHexEdges) len += (p[static_cast<std::size_t>(e[1])] - p[static_cast<std::size_t>(e[0])]).norm();
+      for (const auto& e : kHexEdges)
+        len += (p[static_cast<std::size_t>(e[1])] - p[static_cast<std::size_t>(e[0])]).norm();
       size_[s] = len > 0 ? len / 12.0 : 1.0;
     }
     base_.resize(nfree_);
@@ -298,7 +299,8 @@ class Problem {
     f *= unit_;
     parallel(nfree_, [&](std::size_t i) {
       Vec3 gx = Vec3::Zero();
-      for (auto it = offsets_[i]; it < offsets_[i + 1]; ++it) gx += grad_[static_cast<std::size_t>(items_[static_cast<std::size_t>(it)])];
+      for (auto it = offsets_[i]; it < offsets_[i + 1]; ++it)
+        gx += grad_[static_cast<std::size_t>(items_[static_cast<std::size_t>(it)])];
       for (int d = 0; d < ndirs_[i]; ++d)
         grad[offset_[i] + d] = unit_ * scale_[i] * dirs_[i][static_cast<std::size_t>(d)].dot(gx);
     });
@@ -366,7 +368,9 @@ class Problem {
   }
 
   /// The free nodes' positions (local order) and a way back to them.
-  [[nodiscard]] std::vector<Vec3> state() const { return {pos_.begin(), pos_.begin() + static_cast<std::ptrdiff_t>(nfree_)}; }
+  [[nodiscard]] std::vector<Vec3> state() const {
+    return {pos_.begin(), pos_.begin() + static_cast<std::ptrdiff_t>(nfree_)};
+  }
   void restore(const std::vector<Vec3>& x) {
     std::copy(x.begin(), x.end(), pos_.begin());
     take_frames();

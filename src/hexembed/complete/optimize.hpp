@@ -33,12 +33,12 @@ namespace hexembed {
 /// Where `optimize_mesh` is, for a terminal line: reported from the calling thread after every
 /// batch of regions.
 struct OptimizeStatus {
-  std::string_view phase;       ///< "untangle" or "optimise quality"
-  std::size_t done = 0;         ///< regions (independent parts of the work) finished in this pass
-  std::size_t total = 0;        ///< regions in this pass
-  std::int64_t inverted = 0;    ///< inverted hexes left in the finished regions
-  double worst = 1.0;           ///< worst scaled Jacobian of the finished regions
-  double energy = 0.0;          ///< their energy summed (the current phase's, at the end of each)
+  std::string_view phase;     ///< "untangle" or "optimise quality"
+  std::size_t done = 0;       ///< regions (independent parts of the work) finished in this pass
+  std::size_t total = 0;      ///< regions in this pass
+  std::int64_t inverted = 0;  ///< inverted hexes left in the finished regions
+  double worst = 1.0;         ///< worst scaled Jacobian of the finished regions
+  double energy = 0.0;        ///< their energy summed (the current phase's, at the end of each)
 };
 using OptimizeStatusFn = std::function<void(const OptimizeStatus&)>;
 
@@ -66,21 +66,21 @@ struct OptimizeOptions {
 
 /// What `optimize_mesh` did.
 struct OptimizeReport {
-  double initial_min = 0.0;             ///< worst scaled Jacobian before
-  double final_min = 0.0;               ///< worst scaled Jacobian after
-  double final_mean = 0.0;              ///< mean scaled Jacobian after (all hexes)
-  std::int64_t initial_inverted = 0;    ///< hexes with a scaled Jacobian <= 0 before
-  std::int64_t final_inverted = 0;      ///< and after
-  int untangle_rounds = 0;              ///< most rounds of one region in the untangling phase
-  int quality_rounds = 0;               ///< most rounds of one region in the quality phase
-  std::int64_t regions = 0;             ///< independent regions optimised, both phases
-  std::int64_t iterations = 0;          ///< L-BFGS iterations, both phases
-  std::int64_t evaluations = 0;         ///< energy and gradient evaluations, both phases
-  Index free_nodes = 0;                 ///< free nodes summed over the regions of both phases
-  Index energy_hexes = 0;               ///< hexes in their energies, summed likewise
-  double untangle_seconds = 0.0;        ///< wall time of the untangling phase
-  double quality_seconds = 0.0;         ///< wall time of the quality phase
-  bool reached = false;                 ///< final_min >= min_quality
+  double initial_min = 0.0;           ///< worst scaled Jacobian before
+  double final_min = 0.0;             ///< worst scaled Jacobian after
+  double final_mean = 0.0;            ///< mean scaled Jacobian after (all hexes)
+  std::int64_t initial_inverted = 0;  ///< hexes with a scaled Jacobian <= 0 before
+  std::int64_t final_inverted = 0;    ///< and after
+  int untangle_rounds = 0;            ///< most rounds of one region in the untangling phase
+  int quality_rounds = 0;             ///< most rounds of one region in the quality phase
+  std::int64_t regions = 0;           ///< independent regions optimised, both phases
+  std::int64_t iterations = 0;        ///< L-BFGS iterations, both phases
+  std::int64_t evaluations = 0;       ///< energy and gradient evaluations, both phases
+  Index free_nodes = 0;               ///< free nodes summed over the regions of both phases
+  Index energy_hexes = 0;             ///< hexes in their energies, summed likewise
+  double untangle_seconds = 0.0;      ///< wall time of the untangling phase
+  double quality_seconds = 0.0;       ///< wall time of the quality phase
+  bool reached = false;               ///< final_min >= min_quality
 };
 
 /// Optimises the node positions of `mesh` (its topology from `query.brep()`, as for

@@ -28,9 +28,9 @@ struct PillowReport {
 /// from n to the mean centre of v's hexes at n, owned by v; v's hexes use n_v in place of n; each quad q bounding v
 /// gets a new hex of v between q (its outer face, whose nodes keep their surface, curve and vertex ownership) and the
 /// copies of its nodes. The quads and lines keep their nodes, so the ownership of the boundary is unchanged; projection
-/// and smoothing (project.hpp, optimize.hpp) then shape the sheet. At an interface each side gets its own sheet. Node and
-/// hex order are deterministic (copies in volume, then node order; new hexes after the old ones, in quad order). Throws
-/// std::logic_error (via validate_arrays) for an inconsistent mesh.
+/// and smoothing (project.hpp, optimize.hpp) then shape the sheet. At an interface each side gets its own sheet. Node
+/// and hex order are deterministic (copies in volume, then node order; new hexes after the old ones, in quad order).
+/// Throws std::logic_error (via validate_arrays) for an inconsistent mesh.
 PillowReport pillow_surfaces(HexMesh& mesh, const PillowOptions& options = {});
 
 /// True when quad q of `mesh` has two edges on one curve (consecutive edges of a staircase along

@@ -54,8 +54,8 @@ CompleteOptions completion_options(const MeshRun& run) {
   co.progress = run.hook();
   if (run.options().on_status)
     co.status = [&run](const OptimizeStatus& s) {
-      run.options().on_status(fmt::format("{}/{} regions: {} inverted, worst SJ {:.3f}, energy {:.3g}", s.done,
-                                          s.total, s.inverted, s.worst, s.energy));
+      run.options().on_status(fmt::format("{}/{} regions: {} inverted, worst SJ {:.3f}, energy {:.3g}", s.done, s.total,
+                                          s.inverted, s.worst, s.energy));
     };
   return co;
 }

@@ -47,11 +47,12 @@ std::vector<GridOptions> grid_placements(const BRep& brep, const GridOptions& fi
 /// The comparison: attempts on `placements` in turn (only `run.options().placement` when that is
 /// set), each when the ones before gave no valid mesh, on grids made from `input`; `first_grid` is
 /// placement 0's grid (made once). With `compare_geometry` (the cell resolves every feature) a valid base mesh with
-/// entities off their geometry (PlacementAttempt::off_geometry) sends the scan on too, and the valid one with the fewest
-/// off is taken. For the final stage only that base mesh is completed (issue 15: no placement meshed twice; hexes that
-/// stay inverted fail the run rather than start another placement). A vertex of valence above 6 stops the scan (no
-/// placement can embed it). Returns the valid attempt taken (completed for the final stage, `ok` false when hexes stay
-/// inverted), else the best failure (`better_attempt`); each placement given up is a note. Throws what `run_base` and `complete_attempt` throw.
+/// entities off their geometry (PlacementAttempt::off_geometry) sends the scan on too, and the valid one with the
+/// fewest off is taken. For the final stage only that base mesh is completed (issue 15: no placement meshed twice;
+/// hexes that stay inverted fail the run rather than start another placement). A vertex of valence above 6 stops the
+/// scan (no placement can embed it). Returns the valid attempt taken (completed for the final stage, `ok` false when
+/// hexes stay inverted), else the best failure (`better_attempt`); each placement given up is a note. Throws what
+/// `run_base` and `complete_attempt` throw.
 PlacementAttempt choose_placement(MeshRun& run, const GridInput& input, const std::vector<GridOptions>& placements,
                                   const Grid& first_grid, bool compare_geometry);
 

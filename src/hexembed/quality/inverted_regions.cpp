@@ -90,12 +90,14 @@ std::vector<InvertedRegion> regions_of(const HexMesh& mesh, const std::vector<do
 }  // namespace
 
 std::vector<InvertedRegion> inverted_regions(const HexMesh& mesh, const std::vector<double>& scaled_jacobian) {
-  return regions_of(mesh, scaled_jacobian, [](double v) { return v <= 0.0; }, "inverted_regions");
+  return regions_of(
+      mesh, scaled_jacobian, [](double v) { return v <= 0.0; }, "inverted_regions");
 }
 
 std::vector<InvertedRegion> low_quality_regions(const HexMesh& mesh, const std::vector<double>& scaled_jacobian,
                                                 double below) {
-  return regions_of(mesh, scaled_jacobian, [below](double v) { return v < below; }, "low_quality_regions");
+  return regions_of(
+      mesh, scaled_jacobian, [below](double v) { return v < below; }, "low_quality_regions");
 }
 
 }  // namespace hexembed
