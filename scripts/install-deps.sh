@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   libocct-ocaf-dev libocct-visualization-dev libocct-data-exchange-dev
-  libembree-dev libexodusii-dev libeigen3-dev libtbb-dev libcli11-dev nlohmann-json3-dev libfmt-dev
+  libembree-dev libexodusii-dev libeigen3-dev liblbfgspp-dev libtbb-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # the Python module (python/): pybind11 and Python's headers; numpy at run time
   pybind11-dev python3-pybind11 python3-dev python3-numpy
