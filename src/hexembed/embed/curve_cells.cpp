@@ -1,8 +1,6 @@
 #include "hexembed/embed/curve_cells.hpp"
 
 #include "hexembed/core/errors.hpp"
-#include "hexembed/embed/edge_star.hpp"
-#include "hexembed/embed/metrics.hpp"
 #include "hexembed/embed/surfaces.hpp"
 
 #include <fmt/format.h>
@@ -17,23 +15,6 @@ namespace hexembed {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-/// Angle of the quadrant centres (Grid::edge_cells order) and face directions about an edge.
-double quadrant_angle(int q) { return (45.0 + 90.0 * ((q % 4 + 4) % 4)) * kPi / 180.0; }
-
-double angle_diff(double a, double b) {
-  double d = std::fmod(std::abs(a - b), 2 * kPi);
-  return d > kPi ? 2 * kPi - d : d;
-}
-
-/// Angle of a grid-space vector projected on the plane normal to `axis`, in [0, 2pi), measured
-/// from the +b axis towards +c (b = axis+1, c = axis+2).
-double angle_about(const Vec3& v, int axis) {
-  const int b = (axis + 1) % 3, c = (axis + 2) % 3;
-  double t = std::atan2(v[c], v[b]);
-  if (t < 0) t += 2 * kPi;
-  return t;
-}
 
 Vec3 unit_or_zero(const Vec3& v) {
   const double n = v.norm();
@@ -122,150 +103,19 @@ DihedralFrame CurveSides::frame(const BRepQuery& query, CurveId c, VolumeId v, c
   return f;
 }
 
-std::array<CellRun, 12> ranked_runs(const DihedralFrame& g, int axis) {
-  const int j = ideal_face_count(g.theta);  // eq. 3, here the number of cells at the edge
-  const double psi = angle_about(g.bisector, axis);
-  struct Scored {
-    CellRun run;
-    double score;
-  };
-  std::vector<Scored> all;
-  for (int count = 1; count <= 3; ++count) {
-    for (int first = 0; first < 4; ++first) {
-      const double centre = quadrant_angle(first) + 0.5 * (count - 1) * kPi / 2;
-      all.push_back({{first, count}, 10.0 * std::abs(count - j) + angle_diff(centre, psi)});
-    }
-  }
-  std::stable_sort(all.begin(), all.end(), [](const Scored& a, const Scored& b) { return a.score < b.score; });
-  std::array<CellRun, 12> out{};
-  for (std::size_t i = 0; i < 12; ++i) out[i] = all[i].run;
-  return out;
-}
-
-CellRun ideal_run(const DihedralFrame& g, int axis) { return ranked_runs(g, axis)[0]; }
-
-std::array<GridIndex, 2> run_faces(const Grid& grid, GridIndex edge, const CellRun& run) {
-  const std::array<GridIndex, 4> faces = edge_faces(grid, edge);
-  return {faces[static_cast<std::size_t>(run.first % 4)], faces[static_cast<std::size_t>((run.first + run.count) % 4)]};
-}
-
-EmbedReport embed_curve_cells(const BRepQuery& query, const CurveEmbedding& curves, Embedding& embedding,
-                              const CurveCellOptions& options) {
-  const BRep& brep = query.brep();
-  const Grid& grid = embedding.grid();
-  const GridTransform& tf = grid.transform();
-  EmbedReport report;
-  const CurveSides sides(brep);
-
-  // Step 1: every curve edge with its frame, ranked by how well its direction matches the curve
-  // tangent (the paper's rule for conflicts at 90-degree turns).
-  struct EdgeJob {
-    CurveId curve;
-    GridIndex edge;
-    double alignment;
-    VolumeId volume;
-    DihedralFrame frame;  // grid space
-  };
-  std::vector<EdgeJob> jobs;
-  std::vector<bool> failed(static_cast<std::size_t>(brep.num_curves()), false);
-  auto fail = [&](CurveId c, GridIndex e, const std::string& kind, const std::string& reason) {
-    if (failed[static_cast<std::size_t>(c)]) return;
-    failed[static_cast<std::size_t>(c)] = true;
-    report.fail(grid, {Dim::Curve, c}, kind, grid.edge_midpoint(e), reason);
-  };
-  for (CurveId c = 0; c < brep.num_curves(); ++c) {
-    const CurvePath& path = curves.paths[static_cast<std::size_t>(c)];
-    if (path.empty()) continue;
-    const auto& surfs = brep.curves[static_cast<std::size_t>(c)].surfaces;
-    if (surfs.empty()) continue;
-    const VolumeId v = brep.surfaces[static_cast<std::size_t>(surfs[0])].inner != kNone
-                           ? brep.surfaces[static_cast<std::size_t>(surfs[0])].inner
-                           : brep.surfaces[static_cast<std::size_t>(surfs[0])].outer;
-    for (GridIndex e : path.edges) {
-      const Vec3 mid = tf.to_model(grid.edge_midpoint(e));
-      DihedralFrame f;
-      try {
-        f = sides.frame(query, c, v, mid);
-      } catch (const TopologyError& err) {
-        fail(c, e, "not two-sided", err.what());
-        break;
-      }
-      DihedralFrame g = f;
-      g.tangent = tf.vector_to_grid(f.tangent);
-      g.into_a = tf.vector_to_grid(f.into_a);
-      g.into_b = tf.vector_to_grid(f.into_b);
-      g.bisector = tf.vector_to_grid(f.bisector);
-      const double align = std::abs(g.tangent[Grid::axis_of(e)]);
-      jobs.push_back({c, e, align, v, g});
-    }
-  }
-  std::stable_sort(jobs.begin(), jobs.end(), [](const EdgeJob& x, const EdgeJob& y) {
-    if (x.alignment != y.alignment) return x.alignment > y.alignment;
-    return x.edge < y.edge;
-  });
-
-  // Step 2: per edge, the best run compatible with the cells decided so far; claim cells and faces.
-  std::size_t done = 0;
-  for (const EdgeJob& job : jobs) {
-    if (++done % 4096 == 0)
-      report_progress(options.progress, "curve cells", static_cast<double>(done) / static_cast<double>(jobs.size()));
-    if (failed[static_cast<std::size_t>(job.curve)]) continue;
-    const int axis = Grid::axis_of(job.edge);
-    const std::array<GridIndex, 4> cells = grid.edge_cells(job.edge);
-    // Which side of the run each surface takes: rotating counter-clockwise about +axis from the face
-    // before the run to the face after it matches rotating from into_a to into_b through the volume.
-    Vec3 ax = Vec3::Zero();
-    ax[axis] = 1;
-    const bool a_first = job.frame.into_a.cross(job.frame.bisector).dot(ax) >= 0;
-    bool placed = false;
-    for (const CellRun& run : ranked_runs(job.frame, axis)) {
-      bool ok = true;
-      for (int q = 0; q < 4 && ok; ++q) {
-        const bool in = ((q - run.first + 4) % 4) < run.count;
-        const GridIndex cell = cells[static_cast<std::size_t>(q)];
-        if (cell == kNoGrid) {
-          ok = !in;
-          continue;
-        }
-        const VolumeId now = embedding.cell_owner(cell);
-        ok = now == kNone || (in ? now == job.volume : now != job.volume);
-      }
-      if (!ok) continue;
-      const std::array<GridIndex, 2> faces = run_faces(grid, job.edge, run);
-      const SurfaceId s0 = a_first ? job.frame.a : job.frame.b;
-      const SurfaceId s1 = a_first ? job.frame.b : job.frame.a;
-      if (faces[0] == kNoGrid || faces[1] == kNoGrid) continue;
-      const SurfaceId o0 = embedding.face_owner(faces[0]), o1 = embedding.face_owner(faces[1]);
-      if ((o0 != kNone && o0 != s0) || (o1 != kNone && o1 != s1)) continue;
-      for (int q = 0; q < 4; ++q) {
-        const GridIndex cell = cells[static_cast<std::size_t>(q)];
-        if (cell == kNoGrid || embedding.cell_owner(cell) != kNone) continue;
-        embedding.set_cell_owner(cell, ((q - run.first + 4) % 4) < run.count ? job.volume : kExcluded);
-      }
-      embedding.claim_face(faces[0], s0);
-      embedding.claim_face(faces[1], s1);
-      placed = true;
-      break;
-    }
-    if (!placed) {
-      fail(job.curve, job.edge, "cell conflict",
-           "no arrangement of the cells around one of its grid edges agrees with the cells and faces already "
-           "chosen nearby (the curve is closer to another feature than the cell size allows)");
-    }
-  }
-  std::sort(report.failures.begin(), report.failures.end(),
-            [](const EntityDiagnostic& a, const EntityDiagnostic& b) { return a.entity.id < b.entity.id; });
-  report_progress(options.progress, "curve cells", 1.0);
-  return report;
+std::array<GridIndex, 2> run_faces(const BaseGrid& grid, GridIndex edge, const CellRun& run) {
+  const EdgeRing faces = grid.edge_faces(edge);
+  const std::size_t k = faces.size();
+  return {faces[static_cast<std::size_t>(run.first) % k], faces[static_cast<std::size_t>(run.first + run.count) % k]};
 }
 
 namespace {
 
 /// The two grid edges of face f that touch node n.
-std::array<GridIndex, 2> edges_at_node(const Grid& grid, GridIndex f, GridIndex n) {
+std::array<GridIndex, 2> edges_at_node(const BaseGrid& grid, GridIndex f, GridIndex n) {
   std::array<GridIndex, 2> out{kNoGrid, kNoGrid};
   int k = 0;
-  for (GridIndex e : face_edges(grid, f)) {
+  for (GridIndex e : grid.face_edges(f)) {
     const auto en = grid.edge_nodes(e);
     if ((en[0] == n || en[1] == n) && k < 2) out[static_cast<std::size_t>(k++)] = e;
   }
@@ -276,7 +126,7 @@ std::array<GridIndex, 2> edges_at_node(const Grid& grid, GridIndex f, GridIndex 
 /// edges at n until edge `to`; returns the face reached there (kNoGrid when the walk fails). The faces
 /// passed lie on one side of a path through n that enters by `from` and leaves by `to`.
 GridIndex walk_around_node(const Embedding& emb, GridIndex n, GridIndex from, GridIndex f, GridIndex to, VolumeId v) {
-  const Grid& grid = emb.grid();
+  const BaseGrid& grid = emb.grid();
   GridIndex edge = from, face = f;
   for (int step = 0; step < 16 && face != kNoGrid; ++step) {
     const auto two = edges_at_node(grid, face, n);
@@ -293,7 +143,7 @@ GridIndex walk_around_node(const Embedding& emb, GridIndex n, GridIndex from, Gr
 EmbedReport claim_curve_faces(const BRepQuery& query, const CurveEmbedding& curves, Embedding& embedding,
                               const CurveCellOptions& options) {
   const BRep& brep = query.brep();
-  const Grid& grid = embedding.grid();
+  const BaseGrid& grid = embedding.grid();
   const GridTransform& tf = grid.transform();
   EmbedReport report;
   const CurveSides sides(brep);
@@ -337,10 +187,9 @@ EmbedReport claim_curve_faces(const BRepQuery& query, const CurveEmbedding& curv
         const Vec3 c0 = tf.to_model(grid.face_center(fa)), c1 = tf.to_model(grid.face_center(fb));
         const double keep = query.closest_on_surface(f.a, c0).distance + query.closest_on_surface(f.b, c1).distance;
         const double flip = query.closest_on_surface(f.b, c0).distance + query.closest_on_surface(f.a, c1).distance;
-        Vec3 ax = Vec3::Zero();
-        ax[Grid::axis_of(path.edges[0])] = 1;
+        const Vec3 ax = grid.edge_direction(path.edges[0], grid.edge_nodes(path.edges[0])[0]);
         const bool rotation_a_first = tf.vector_to_grid(f.into_a).cross(tf.vector_to_grid(f.bisector)).dot(ax) >= 0;
-        swap = std::abs(keep - flip) > 1e-6 * grid.spacing() ? flip < keep : !rotation_a_first;
+        swap = std::abs(keep - flip) > 1e-6 * grid.edge_size(path.edges[0]) ? flip < keep : !rotation_a_first;
       }
       if (swap) std::swap(fa, fb);
     }

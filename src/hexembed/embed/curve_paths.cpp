@@ -25,39 +25,6 @@ namespace hexembed {
 
 namespace {
 
-/// Direction d in 0..5: +x, -x, +y, -y, +z, -z.
-int dir_axis(int d) { return d / 2; }
-int dir_sign(int d) { return d % 2 == 0 ? 1 : -1; }
-Vec3 dir_vector(int d) {
-  Vec3 v = Vec3::Zero();
-  v[dir_axis(d)] = dir_sign(d);
-  return v;
-}
-
-/// Neighbour of node n in direction d, or kNoGrid off the grid.
-GridIndex step(const Grid& grid, GridIndex n, int d) {
-  Int3 c = grid.node_coord(n);
-  c[dir_axis(d)] += dir_sign(d);
-  return grid.node_in_range(c) ? grid.node_id(c) : kNoGrid;
-}
-
-/// The grid edge between node n and its neighbour in direction d.
-GridIndex edge_towards(const Grid& grid, GridIndex n, int d) {
-  const GridIndex m = step(grid, n, d);
-  if (m == kNoGrid) return kNoGrid;
-  return Grid::edge_id(dir_sign(d) > 0 ? n : m, dir_axis(d));
-}
-
-/// Direction of the step from node a to its neighbour b.
-int dir_between(const Grid& grid, GridIndex a, GridIndex b) {
-  const Int3 ca = grid.node_coord(a), cb = grid.node_coord(b);
-  for (int ax = 0; ax < 3; ++ax) {
-    if (cb[ax] == ca[ax] + 1) return 2 * ax;
-    if (cb[ax] == ca[ax] - 1) return 2 * ax + 1;
-  }
-  return -1;
-}
-
 /// Geometry of one curve as the search needs it, with memoised closest-point queries.
 /// Per curve: for a straight curve, the direction past its rim (`rim_outward`, model space) on each
 /// surface it bounds that turns by half a turn (a half cylinder's generator); none for other
@@ -92,7 +59,7 @@ std::vector<std::vector<Vec3>> half_turn_rims(const BRep& brep) {
 class CurveField {
  public:
   /// `rims`: the curve's entry of `half_turn_rims` (none: no rim rule).
-  CurveField(const BRepQuery& q, const Grid& g, CurveId c, std::vector<Vec3> rims = {})
+  CurveField(const BRepQuery& q, const BaseGrid& g, CurveId c, std::vector<Vec3> rims = {})
       : query_(q), grid_(g), curve_(c), rims_(std::move(rims)) {
     length_ = curve_length(q.brep(), c);
   }
@@ -101,7 +68,8 @@ class CurveField {
     if (rims_.empty()) return false;
     const CurvePoint& p = node(n);
     const Vec3 off = grid_.transform().to_model(grid_.node_position(n)) - p.point;
-    return std::any_of(rims_.begin(), rims_.end(), [&](const Vec3& w) { return off.dot(w) > 1e-9 * grid_.spacing(); });
+    const double h = grid_.node_size(n);
+    return std::any_of(rims_.begin(), rims_.end(), [&](const Vec3& w) { return off.dot(w) > 1e-9 * h; });
   }
   double length() const { return length_; }
   /// Closest point on the curve to a grid-space point (distance in model units = grid units).
@@ -122,7 +90,7 @@ class CurveField {
 
  private:
   const BRepQuery& query_;
-  const Grid& grid_;
+  const BaseGrid& grid_;
   CurveId curve_;
   std::vector<Vec3> rims_;  ///< model space: past the rim of each half-turn surface (rim_outward)
   double length_ = 0;
@@ -133,42 +101,45 @@ class CurveField {
 struct Endpoints {
   GridIndex start_node = kNoGrid;  ///< vertex node (or chosen start node of a vertex-less closed curve)
   GridIndex end_node = kNoGrid;
-  GridIndex source = kNoGrid;  ///< far node of the start edge
-  GridIndex target = kNoGrid;  ///< far node of the end edge (== end_node for a vertex-less closed curve)
-  int start_dir = -1;          ///< direction start_node -> source
-  int end_dir = -1;            ///< direction target -> end_node (-1: any, vertex-less closed curve)
+  GridIndex source = kNoGrid;      ///< far node of the start edge
+  GridIndex target = kNoGrid;      ///< far node of the end edge (== end_node for a vertex-less closed curve)
+  GridIndex start_edge = kNoGrid;  ///< start_node -> source
+  GridIndex end_edge = kNoGrid;    ///< target -> end_node (kNoGrid: any, vertex-less closed curve)
 };
 
-/// Owned edges of curve c at node n, as directions from n.
-std::vector<int> owned_dirs(const Grid& grid, const Embedding& emb, GridIndex n, CurveId c) {
-  std::vector<int> out;
-  for (int d = 0; d < 6; ++d) {
-    const GridIndex e = edge_towards(grid, n, d);
-    if (e != kNoGrid && emb.edge_owner(e) == c) out.push_back(d);
-  }
+/// Whether travelling along edge `in` into node n and on along edge `out` is a change of direction
+/// (the chain turns at n; the two edges are not in line).
+bool turns(const BaseGrid& grid, GridIndex in, GridIndex n, GridIndex out) {
+  return -grid.edge_direction(in, n).dot(grid.edge_direction(out, n)) < 1.0 - 1e-9;
+}
+
+/// Owned edges of curve c at node n (in `BaseGrid::node_edges` order).
+std::vector<GridIndex> owned_edges(const Embedding& emb, GridIndex n, CurveId c) {
+  std::vector<GridIndex> out;
+  for (GridIndex e : emb.grid().node_edges(n))
+    if (emb.edge_owner(e) == c) out.push_back(e);
   return out;
 }
 
-/// The cost of the chain taking the grid edge from node n in direction d, before any turn:
+/// The cost of the chain taking grid edge e from node n, before any turn:
 /// 1 + distance_weight (d/h)^2 + alignment_weight (1 - V_M . V_G), with d the distance of the
-/// edge's midpoint from the curve and V_G the curve's tangent there (eq. 1's terms).
-double edge_cost(const Grid& grid, CurveField& field, GridIndex n, int d, const CurvePathOptions& o) {
-  const CurvePoint& pe = field.edge(edge_towards(grid, n, d));
-  const double align = dir_vector(d).dot(field.tangent_in_grid(pe));  // V_M . V_G of eq. 1
-  const double dn = pe.distance / grid.spacing();
-  const GridIndex m = step(grid, n, d);
-  const double rim = m != kNoGrid && field.past_rim(m) ? o.rim_weight : 0.0;
+/// edge's midpoint from the curve, h the cell size at the edge and V_G the curve's tangent there
+/// (eq. 1's terms).
+double edge_cost(const BaseGrid& grid, CurveField& field, GridIndex n, GridIndex e, const CurvePathOptions& o) {
+  const CurvePoint& pe = field.edge(e);
+  const double align = grid.edge_direction(e, n).dot(field.tangent_in_grid(pe));  // V_M . V_G of eq. 1
+  const double dn = pe.distance / grid.edge_size(e);
+  const double rim = field.past_rim(grid.other_node(e, n)) ? o.rim_weight : 0.0;
   return 1.0 + o.distance_weight * dn * dn + o.alignment_weight * (1.0 - align) + rim;
 }
 
 /// The search: shortest path over (node, incoming direction) states from `source` to `target`.
 /// Returns the node sequence source..target (empty when none); then `stuck` (optional) gets the
 /// point of the curve (model units) nearest the node the search got farthest along the curve to.
-std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoints& ends,
-                              const std::unordered_set<GridIndex>& blocked, double tube, bool closed_no_vertex,
+std::vector<GridIndex> search(const BaseGrid& grid, CurveField& field, const Endpoints& ends,
+                              const std::unordered_set<GridIndex>& blocked, double tube_cells, bool closed_no_vertex,
                               const std::function<bool(GridIndex)>& edge_allowed, const CurvePathOptions& o,
                               Vec3* stuck = nullptr) {
-  const double h = grid.spacing();
   const double len = field.length();
   // Progress along the curve. A vertex-less closed curve starts and ends at one node; its arc
   // length is counted from that node's closest point, which may lie just before or just after the
@@ -181,15 +152,17 @@ std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoin
     const double t = s - origin;
     return t < 0.0 ? t + len : t;
   };
-  using Key = std::int64_t;  // node * 8 + incoming direction
-  auto key = [](GridIndex n, int d) { return n * 8 + d; };
+  // A state: a node and the edge the chain came in by, keyed node * 32 + the edge's travel code
+  // (BaseGrid::travel_code); queue ties go to the smaller key.
+  using Key = std::int64_t;
+  auto key = [&](GridIndex n, GridIndex in) { return n * 32 + grid.travel_code(in, n); };
   std::unordered_map<Key, double> dist;
   std::unordered_map<Key, Key> parent;
-  using Item = std::pair<double, Key>;
+  using Item = std::tuple<double, Key, GridIndex>;  // cost, state, the edge it came in by
   std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
-  const Key k0 = key(ends.source, ends.start_dir);
+  const Key k0 = key(ends.source, ends.start_edge);
   dist[k0] = 0;
-  pq.emplace(0.0, k0);
+  pq.emplace(0.0, k0, ends.start_edge);
   Key best_end = -1;
   double best_cost = std::numeric_limits<double>::infinity();
   GridIndex farthest = ends.source;  // the expanded node farthest along the curve
@@ -197,17 +170,17 @@ std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoin
   std::size_t expanded = 0;
   const std::size_t max_expanded = 4'000'000;
   while (!pq.empty()) {
-    auto [cost, k] = pq.top();
+    auto [cost, k, in] = pq.top();
     pq.pop();
     if (cost > dist[k] || cost >= best_cost) continue;
     if (++expanded > max_expanded) break;
-    const GridIndex n = k / 8;
-    const int din = static_cast<int>(k % 8);
+    const GridIndex n = k / 32;
     const double s_here = progress(n);
     if (s_here > farthest_s) farthest_s = s_here, farthest = n;
     // Reaching the target: add the turn into the fixed end edge.
     if (n == ends.target && k != k0) {
-      const double total = cost + ((ends.end_dir >= 0 && ends.end_dir != din) ? o.turn_weight : 0.0);
+      const bool turn = ends.end_edge != kNoGrid && turns(grid, in, n, ends.end_edge);
+      const double total = cost + (turn ? o.turn_weight : 0.0);
       if (total < best_cost) best_cost = total, best_end = k;
       continue;
     }
@@ -215,28 +188,28 @@ std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoin
       best_cost = cost, best_end = k;
       continue;
     }
-    for (int d = 0; d < 6; ++d) {
-      if (din < 6 && d == (din ^ 1)) continue;  // no immediate reversal
-      const GridIndex m = step(grid, n, d);
-      if (m == kNoGrid) continue;
+    const double h = grid.node_size(n);
+    for (GridIndex e : grid.node_edges(n)) {
+      if (e == in) continue;  // no immediate reversal
+      const GridIndex m = grid.other_node(e, n);
       const bool is_target = m == ends.target;
       if (!is_target && blocked.count(m)) continue;
       if (m == ends.source) continue;
       const CurvePoint& pm = field.node(m);
-      if (!is_target && pm.distance > tube) continue;
+      if (!is_target && pm.distance > tube_cells * grid.node_size(m)) continue;
       // Progress along the curve: no going back, no jumps (closest points far apart on the curve);
       // the step onto a closed curve's start node closes the turn.
       const double ds = (closed_no_vertex && is_target ? len : progress(m)) - s_here;
       if (ds < -0.75 * h || ds > 3.0 * h) continue;
-      if (edge_allowed && !edge_allowed(edge_towards(grid, n, d))) continue;
-      const double c = edge_cost(grid, field, n, d, o) + (din < 6 && d != din ? o.turn_weight : 0.0);
-      const Key km = key(m, d);
+      if (edge_allowed && !edge_allowed(e)) continue;
+      const double c = edge_cost(grid, field, n, e, o) + (turns(grid, in, n, e) ? o.turn_weight : 0.0);
+      const Key km = key(m, e);
       const double nc = cost + c;
       auto it = dist.find(km);
       if (it == dist.end() || nc < it->second) {
         dist[km] = nc;
         parent[km] = k;
-        pq.emplace(nc, km);
+        pq.emplace(nc, km, e);
       }
     }
   }
@@ -246,7 +219,7 @@ std::vector<GridIndex> search(const Grid& grid, CurveField& field, const Endpoin
     return nodes;
   }
   for (Key k = best_end;; k = parent.at(k)) {
-    nodes.push_back(k / 8);
+    nodes.push_back(k / 32);
     if (k == k0) break;
   }
   std::reverse(nodes.begin(), nodes.end());
@@ -275,14 +248,14 @@ VolumeId side_of(const Embedding& embedding, GridIndex c) {
 
 bool separates_all(const Embedding& embedding, GridIndex edge,
                    const std::vector<std::pair<VolumeId, VolumeId>>& pairs) {
-  const auto cells = embedding.grid().edge_cells(edge);
-  std::array<VolumeId, 4> side{};
-  for (int q = 0; q < 4; ++q)
-    side[static_cast<std::size_t>(q)] = side_of(embedding, cells[static_cast<std::size_t>(q)]);
+  const EdgeRing cells = embedding.grid().edge_cells(edge);
+  const std::size_t k = cells.size();
+  FixedList<VolumeId, kMaxEdgeRing> side;
+  for (GridIndex c : cells) side.push_back(side_of(embedding, c));
   for (const auto& [a, b] : pairs) {
     bool found = false;
-    for (int q = 0; q < 4 && !found; ++q) {
-      const VolumeId x = side[static_cast<std::size_t>(q)], y = side[static_cast<std::size_t>((q + 1) % 4)];
+    for (std::size_t q = 0; q < k && !found; ++q) {
+      const VolumeId x = side[q], y = side[(q + 1) % k];
       found = std::min(x, y) == a && std::max(x, y) == b;
     }
     if (!found) return false;
@@ -331,51 +304,52 @@ std::function<bool(GridIndex)> chain_edge_rule(const BRep& brep, const Embedding
 bool closed_curve_start(const BRepQuery& query, const Embedding& embedding, CurveId c,
                         const std::unordered_set<GridIndex>& blocked, const CurvePathOptions& o, Endpoints& e) {
   const BRep& brep = query.brep();
-  const Grid& grid = embedding.grid();
-  const double h = grid.spacing();
+  const BaseGrid& grid = embedding.grid();
   const Curve& cv = brep.curves[static_cast<std::size_t>(c)];
   CurveField field(query, grid, c);
   const double len = field.length();
   const std::function<bool(GridIndex)> allowed = chain_edge_rule(brep, embedding, c, o.on_boundary);
-  auto usable = [&](GridIndex n0, int d) {
-    const GridIndex m = step(grid, n0, d);
-    if (m == kNoGrid || blocked.count(n0) || blocked.count(m)) return false;
-    if (allowed && !allowed(edge_towards(grid, n0, d))) return false;
+  auto usable = [&](GridIndex n0, GridIndex edge) {
+    const GridIndex m = grid.other_node(edge, n0);
+    if (blocked.count(n0) || blocked.count(m)) return false;
+    if (allowed && !allowed(edge)) return false;
     double gap = field.node(m).arc_length - field.node(n0).arc_length;
     if (gap < -0.5 * len) gap += len;
     if (gap > 0.5 * len) gap -= len;
-    return gap > 0.0 && gap <= 3.0 * h;
+    return gap > 0.0 && gap <= 3.0 * grid.node_size(n0);
   };
-  auto take = [&](GridIndex n0, int d) {
+  auto take = [&](GridIndex n0, GridIndex edge) {
     e.start_node = e.end_node = e.target = n0;
-    e.start_dir = d;
-    e.source = step(grid, n0, d);
+    e.start_edge = edge;
+    e.source = grid.other_node(edge, n0);
   };
   const Vec3 p0 = grid.transform().to_grid(brep.points[static_cast<std::size_t>(cv.points[0])]);
   const Vec3 p1 = grid.transform().to_grid(brep.points[static_cast<std::size_t>(cv.points[1])]);
-  const Int3 near = grid.nearest_node(p0);
-  int best = 0;
-  for (int d = 1; d < 6; ++d)
-    if (dir_vector(d).dot(p1 - p0) > dir_vector(best).dot(p1 - p0)) best = d;
-  if (usable(grid.node_id(near), best)) {
-    take(grid.node_id(near), best);
+  const GridIndex near = grid.nearest_node(p0);
+  GridIndex best = kNoGrid;
+  double best_dot = 0.0;
+  for (GridIndex edge : grid.node_edges(near)) {
+    const double dot = grid.edge_direction(edge, near).dot(p1 - p0);
+    if (best == kNoGrid || dot > best_dot) best = edge, best_dot = dot;
+  }
+  if (best != kNoGrid && usable(near, best)) {
+    take(near, best);
     return true;
   }
+  // The best usable edge at the nodes of the cells around `near` (ties: node id, then travel code).
   std::tuple<double, GridIndex, int> pick{std::numeric_limits<double>::infinity(), kNoGrid, -1};
-  for (int o27 = 0; o27 < 27; ++o27) {
-    const Int3 q{near[0] + o27 % 3 - 1, near[1] + (o27 / 3) % 3 - 1, near[2] + o27 / 9 - 1};
-    if (!grid.node_in_range(q)) continue;
-    const GridIndex n0 = grid.node_id(q);
-    for (int d = 0; d < 6; ++d) {
-      if (!usable(n0, d)) continue;
-      const double dn0 = field.node(n0).distance / h;  // n0 is the chain's node too
-      const double cost = o.distance_weight * dn0 * dn0 + edge_cost(grid, field, n0, d, o);
-      const std::tuple<double, GridIndex, int> key{cost, n0, d};
-      if (key < pick) pick = key;
+  GridIndex pick_edge = kNoGrid;
+  for (GridIndex n0 : grid.nodes_around(near, 1)) {
+    for (GridIndex edge : grid.node_edges(n0)) {
+      if (!usable(n0, edge)) continue;
+      const double dn0 = field.node(n0).distance / grid.node_size(n0);  // n0 is the chain's node too
+      const double cost = o.distance_weight * dn0 * dn0 + edge_cost(grid, field, n0, edge, o);
+      const std::tuple<double, GridIndex, int> key{cost, n0, grid.travel_code(edge, grid.other_node(edge, n0))};
+      if (key < pick) pick = key, pick_edge = edge;
     }
   }
-  if (std::get<1>(pick) == kNoGrid) return false;
-  take(std::get<1>(pick), std::get<2>(pick));
+  if (pick_edge == kNoGrid) return false;
+  take(std::get<1>(pick), pick_edge);
   return true;
 }
 
@@ -384,8 +358,7 @@ bool closed_curve_start(const BRepQuery& query, const Embedding& embedding, Curv
 EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, CurveEmbedding& out,
                               const CurvePathOptions& options) {
   const BRep& brep = query.brep();
-  const Grid& grid = embedding.grid();
-  const double h = grid.spacing();
+  const BaseGrid& grid = embedding.grid();
   EmbedReport report;
   out.paths.assign(static_cast<std::size_t>(brep.num_curves()), {});
   const std::vector<GridIndex> vnode = vertex_nodes(brep, embedding);
@@ -409,7 +382,7 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
     const auto& stuck = stuck_at[static_cast<std::size_t>(c)];
     d.where = stuck ? *stuck : brep.points[static_cast<std::size_t>(cv.points[cv.points.size() / 2])];
     d.reason = reason;
-    d.suggested_cell_size = 0.5 * h;
+    d.suggested_cell_size = 0.5 * grid.cell_size(grid.containing_cell(grid.transform().to_grid(d.where)));
     report.failures.push_back(d);
     usable[static_cast<std::size_t>(c)] = false;
   };
@@ -431,9 +404,9 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
       fail(c, "vertex not embedded", fmt::format("its {} vertex has no grid node", ns == kNoGrid ? "start" : "end"));
       continue;
     }
-    std::vector<int> ds = owned_dirs(grid, embedding, ns, c);
-    std::vector<int> de = owned_dirs(grid, embedding, ne, c);
-    int sd = -1, ed = -1;  // directions from the vertex nodes along the owned edges
+    std::vector<GridIndex> ds = owned_edges(embedding, ns, c);
+    std::vector<GridIndex> de = owned_edges(embedding, ne, c);
+    GridIndex sd = kNoGrid, ed = kNoGrid;  // the owned edges at the vertex nodes
     if (cv.start == cv.end) {
       // Both ends at one vertex: the edge that best follows the curve's first segment starts it.
       if (ds.size() != 2) {
@@ -442,7 +415,7 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
       }
       const Vec3 t0 = grid.transform().vector_to_grid(brep.points[static_cast<std::size_t>(cv.points[1])] -
                                                       brep.points[static_cast<std::size_t>(cv.points[0])]);
-      const bool first = dir_vector(ds[0]).dot(t0) >= dir_vector(ds[1]).dot(t0);
+      const bool first = grid.edge_direction(ds[0], ns).dot(t0) >= grid.edge_direction(ds[1], ns).dot(t0);
       sd = first ? ds[0] : ds[1];
       ed = first ? ds[1] : ds[0];
     } else {
@@ -455,10 +428,10 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
     }
     e.start_node = ns;
     e.end_node = ne;
-    e.start_dir = sd;
-    e.source = step(grid, ns, sd);
-    e.target = step(grid, ne, ed);
-    e.end_dir = ed ^ 1;  // direction target -> end node
+    e.start_edge = sd;
+    e.source = grid.other_node(sd, ns);
+    e.target = grid.other_node(ed, ne);
+    e.end_edge = ed;
   }
   // Reserve every curve's first and last far nodes; two curves wanting the same one collide.
   std::unordered_map<GridIndex, CurveId> reserved;
@@ -488,7 +461,7 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
   });
   std::unordered_map<GridIndex, CurveId> node_curve;  // nodes this stage blocked -> their curve
   std::size_t done = 0;
-  // Routes curve c in a tube of `tube` (model units); on success claims its edges and blocks its nodes.
+  // Routes curve c in a tube of `tube` cells; on success claims its edges and blocks its nodes.
   auto route = [&](CurveId c, double tube) -> bool {
     report_progress(options.progress, "curves",
                     static_cast<double>(done) / static_cast<double>(std::max<std::size_t>(1, order.size())));
@@ -515,8 +488,7 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
       if (!closed_no_vertex) path.nodes.push_back(e.end_node);
     }
     for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
-      const int d = dir_between(grid, path.nodes[i], path.nodes[i + 1]);
-      const GridIndex edge = edge_towards(grid, path.nodes[i], d);
+      const GridIndex edge = grid.edge_between(path.nodes[i], path.nodes[i + 1]);
       path.edges.push_back(edge);
       embedding.claim_edge(edge, c);
     }
@@ -550,10 +522,10 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
   // ripping up the curves whose chains run through its tube (routed again after it).
   std::vector<CurveId> pending;
   for (CurveId c : order)
-    if (usable[static_cast<std::size_t>(c)] && !route(c, options.tube_cells * h)) pending.push_back(c);
+    if (usable[static_cast<std::size_t>(c)] && !route(c, options.tube_cells)) pending.push_back(c);
   std::map<CurveId, int> ripups;
   for (int round = 0; round <= options.widenings && !pending.empty(); ++round) {
-    const double tube = (options.tube_cells + round) * h;
+    const double tube = options.tube_cells + round;
     std::vector<CurveId> still;
     for (CurveId c : pending) {
       if (!out.paths[static_cast<std::size_t>(c)].empty()) continue;
@@ -562,7 +534,8 @@ EmbedReport embed_curve_paths(const BRepQuery& query, Embedding& embedding, Curv
       CurveField field(query, grid, c);
       std::set<CurveId> blockers;
       for (const auto& [n, d] : node_curve) {
-        if (d != c && !blockers.count(d) && ripups[d] < 3 && field.node(n).distance <= tube) blockers.insert(d);
+        if (d != c && !blockers.count(d) && ripups[d] < 3 && field.node(n).distance <= tube * grid.node_size(n))
+          blockers.insert(d);
       }
       for (CurveId d : blockers) {
         ++ripups[d];

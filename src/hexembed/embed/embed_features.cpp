@@ -1,7 +1,6 @@
 #include "hexembed/embed/embed_features.hpp"
 
 #include "hexembed/embed/inout.hpp"
-#include "hexembed/embed/node_graph.hpp"
 
 namespace hexembed {
 
@@ -16,22 +15,20 @@ void append(EmbedReport& to, EmbedReport&& from) {
 
 EmbedReport embed_features(const BRepQuery& query, Embedding& embedding, const FeatureOptions& options) {
   const BRep& brep = query.brep();
-  const Grid& grid = embedding.grid();
+  const BaseGrid& grid = embedding.grid();
   EmbedReport report;
 
   // Step 1: the side of the model each cell centre lies on (used only where no stage decides).
   std::vector<VolumeId> classification;
-  classify_cells(query, grid, classification, options.progress);
+  classify_cells(query, grid.uniform(), classification, options.progress);
 
   // Step 2: vertices (4.1). The octants at a vertex node that are not the volume's are outside.
   VertexEmbedding vertices;
   append(report, embed_vertices(brep, query, embedding, with_progress(options.vertices, options.progress), &vertices));
   for (const VertexChoice& vc : vertices.vertices) {
     if (vc.status != VertexStatus::Embedded) continue;
-    for (int o = 0; o < 8; ++o) {
-      const GridIndex c = nodegraph::octant_grid_cell(grid, vc.coord, o);
+    for (GridIndex c : grid.node_cells(vc.node))
       if (c != kNoGrid && embedding.cell_owner(c) == kNone) embedding.set_cell_owner(c, kExcluded);
-    }
   }
 
   // Step 3: cells: the vertex octants stay, the rest by classification, repaired to a manifold

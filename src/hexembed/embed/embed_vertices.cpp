@@ -16,8 +16,6 @@
 
 namespace hexembed {
 
-using namespace nodegraph;
-
 namespace {
 
 constexpr double kScoreEps = 1e-12;
@@ -27,7 +25,7 @@ constexpr const char* kStage = "embed vertices";
 // Step (a) helpers
 // ---------------------------------------------------------------------------------------------------
 
-double dist2(const Grid& grid, const Vec3& p, const Int3& c) { return (p - grid.node_position(c)).squaredNorm(); }
+double dist2(const BaseGrid& grid, const Vec3& p, GridIndex n) { return (p - grid.node_position(n)).squaredNorm(); }
 
 // ---------------------------------------------------------------------------------------------------
 // Steps (b)-(d): the search at one vertex
@@ -66,38 +64,37 @@ struct StarInput {
   std::vector<int> ideal;           ///< per sector: J (eq. 3)
 };
 
-/// The local state of the grid around the node (ids and current owners).
+/// The local state of the grid around the node: its star (ids and geometry) and current owners.
 struct NodeState {
-  std::array<GridIndex, kHalfEdges> edge{};
-  std::array<CurveId, kHalfEdges> edge_owner{};
-  std::array<VertexId, kHalfEdges> far_owner{};  ///< vertex owning the far node of each half-edge
-  std::array<GridIndex, kQuarterFaces> face{};
-  std::array<SurfaceId, kQuarterFaces> face_owner{};
-  std::array<GridIndex, kOctants> cell{};
-  std::array<VolumeId, kOctants> cell_owner{};
+  NodeStar star;
+  std::vector<GridIndex> edge;
+  std::vector<CurveId> edge_owner;
+  std::vector<VertexId> far_owner;  ///< vertex owning the far node of each half-edge
+  std::vector<GridIndex> face;
+  std::vector<SurfaceId> face_owner;
+  std::vector<GridIndex> cell;
+  std::vector<VolumeId> cell_owner;
 };
 
-NodeState node_state(const Embedding& emb, const Int3& node) {
-  const Grid& grid = emb.grid();
-  NodeState s;
-  for (int h = 0; h < kHalfEdges; ++h) {
-    const auto i = static_cast<std::size_t>(h);
-    s.edge[i] = half_edge_grid_edge(grid, node, h);
-    s.edge_owner[i] = s.edge[i] == kNoGrid ? kNone : emb.edge_owner(s.edge[i]);
-    s.far_owner[i] = s.edge[i] == kNoGrid ? kNone : emb.node_owner(grid.node_id(half_edge_far_node(node, h)));
+NodeState node_state(const Embedding& emb, GridIndex node) {
+  NodeState s{NodeStar(emb.grid(), node), {}, {}, {}, {}, {}, {}, {}};
+  for (const NodeStar::HalfEdge& he : s.star.half_edges()) {
+    s.edge.push_back(he.edge);
+    s.edge_owner.push_back(he.edge == kNoGrid ? kNone : emb.edge_owner(he.edge));
+    s.far_owner.push_back(he.edge == kNoGrid ? kNone : emb.node_owner(he.far));
   }
-  for (int q = 0; q < kQuarterFaces; ++q) {
-    const auto i = static_cast<std::size_t>(q);
-    s.face[i] = quarter_face_grid_face(grid, node, q);
-    s.face_owner[i] = s.face[i] == kNoGrid ? kNone : emb.face_owner(s.face[i]);
+  for (const NodeStar::QuarterFace& q : s.star.faces()) {
+    s.face.push_back(q.face);
+    s.face_owner.push_back(q.face == kNoGrid ? kNone : emb.face_owner(q.face));
   }
-  for (int o = 0; o < kOctants; ++o) {
-    const auto i = static_cast<std::size_t>(o);
-    s.cell[i] = octant_grid_cell(grid, node, o);
-    s.cell_owner[i] = s.cell[i] == kNoGrid ? kNone : emb.cell_owner(s.cell[i]);
+  for (const NodeStar::Octant& o : s.star.octants()) {
+    s.cell.push_back(o.cell);
+    s.cell_owner.push_back(o.cell == kNoGrid ? kNone : emb.cell_owner(o.cell));
   }
   return s;
 }
+
+StarMask bit(int i) { return StarMask{1} << i; }
 
 /// Backtracking search of face loops for all stars of one vertex under one pairing.
 class LoopSearch {
@@ -105,11 +102,9 @@ class LoopSearch {
   LoopSearch(const NodeState& state, const std::vector<StarInput>& stars, bool respect_claims, bool require_agreement)
       : st_(state), stars_(stars), respect_(respect_claims), require_agree_(require_agreement) {
     // Intermediate half-edges of a path must lie on the grid and not be a curve's edge.
-    for (int h = 0; h < kHalfEdges; ++h) {
+    for (int h = 0; h < st_.star.num_half_edges(); ++h) {
       const auto i = static_cast<std::size_t>(h);
-      if (st_.edge[i] == kNoGrid || (respect_ && st_.edge_owner[i] != kNone)) {
-        blocked_intermediate_ = static_cast<HalfEdgeMask>(blocked_intermediate_ | (1u << h));
-      }
+      if (st_.edge[i] == kNoGrid || (respect_ && st_.edge_owner[i] != kNone)) blocked_intermediate_ |= bit(h);
     }
   }
 
@@ -117,7 +112,7 @@ class LoopSearch {
   /// no valid loop; otherwise fills `out` (per star) and `total` (sum of m).
   bool run(const std::vector<int>& pairing, std::vector<StarChoice>& out, double& total) {
     paired_ = 0;
-    for (int h : pairing) paired_ = static_cast<HalfEdgeMask>(paired_ | (1u << h));
+    for (int h : pairing) paired_ |= bit(h);
     used_h_ = 0;
     used_f_ = 0;
     used_inside_ = 0;
@@ -132,12 +127,10 @@ class LoopSearch {
       if (!search_star(star, out, s)) return false;
       // Commit the star's loop for the following stars.
       for (const SectorChoice& sec : out[s].sectors) {
-        for (int q : sec.quarter_faces) used_f_ = static_cast<FaceMask>(used_f_ | (1u << q));
-        for (std::size_t k = 1; k + 1 < sec.path.size(); ++k) {
-          used_h_ = static_cast<HalfEdgeMask>(used_h_ | (1u << sec.path[k]));
-        }
+        for (int q : sec.quarter_faces) used_f_ |= bit(q);
+        for (std::size_t k = 1; k + 1 < sec.path.size(); ++k) used_h_ |= bit(sec.path[k]);
       }
-      used_inside_ = static_cast<OctantMask>(used_inside_ | out[s].inside);
+      used_inside_ |= out[s].inside;
       total += best_;
     }
     return true;
@@ -145,13 +138,11 @@ class LoopSearch {
 
  private:
   /// Faces a path of surface `s` must not use (off the grid, or owned by another surface).
-  FaceMask blocked_faces_for(SurfaceId s) const {
-    FaceMask m = 0;
-    for (int q = 0; q < kQuarterFaces; ++q) {
+  StarMask blocked_faces_for(SurfaceId s) const {
+    StarMask m = 0;
+    for (int q = 0; q < st_.star.num_faces(); ++q) {
       const auto i = static_cast<std::size_t>(q);
-      if (st_.face[i] == kNoGrid || (respect_ && st_.face_owner[i] != kNone && st_.face_owner[i] != s)) {
-        m = static_cast<FaceMask>(m | (1u << q));
-      }
+      if (st_.face[i] == kNoGrid || (respect_ && st_.face_owner[i] != kNone && st_.face_owner[i] != s)) m |= bit(q);
     }
     return m;
   }
@@ -179,22 +170,23 @@ class LoopSearch {
     // are enumerated once here with the static masks and filtered during the recursion.
     cand_.assign(n, {});
     ub_.assign(n + 1, 0.0);
-    const HalfEdgeMask blocked_h = static_cast<HalfEdgeMask>(paired_ | used_h_ | blocked_intermediate_);
+    const StarMask blocked_h = paired_ | used_h_ | blocked_intermediate_;
     for (std::size_t i = 0; i < n; ++i) {
       const int a = he_[i], b = he_[(i + 1) % n];
       const SurfaceId surf = star.surfaces[i];
       if (const SectorChoice* shared = shared_sector(out, s, surf, a, b)) {
         Candidate c;
         c.path.assign(shared->path.rbegin(), shared->path.rend());
-        c.faces = path_faces(c.path);
-        c.m = path_metric(star.t_g[i], path_tangent(c.faces), star.ideal[i], static_cast<int>(c.faces.size()));
+        c.faces = st_.star.path_faces(c.path);
+        c.m = path_metric(star.t_g[i], st_.star.path_tangent(c.faces), star.ideal[i], static_cast<int>(c.faces.size()));
         cand_[i].push_back(std::move(c));
       } else {
-        const FaceMask blocked_f = static_cast<FaceMask>(blocked_faces_for(surf) | used_f_);
-        for (HalfEdgePath& p : simple_paths(a, b, blocked_h, blocked_f)) {
+        const StarMask blocked_f = blocked_faces_for(surf) | used_f_;
+        for (HalfEdgePath& p : st_.star.simple_paths(a, b, blocked_h, blocked_f)) {
           Candidate c;
-          c.faces = path_faces(p);
-          c.m = path_metric(star.t_g[i], path_tangent(c.faces), star.ideal[i], static_cast<int>(c.faces.size()));
+          c.faces = st_.star.path_faces(p);
+          c.m =
+              path_metric(star.t_g[i], st_.star.path_tangent(c.faces), star.ideal[i], static_cast<int>(c.faces.size()));
           c.path = std::move(p);
           cand_[i].push_back(std::move(c));
         }
@@ -228,29 +220,29 @@ class LoopSearch {
     }
     sc.normals_agree = agreement(star, best_choice_) >= 0.0;
     sc.inside_cells.clear();
-    for (int o = 0; o < kOctants; ++o) {
-      if (sc.inside & (1u << o)) sc.inside_cells.push_back(st_.cell[static_cast<std::size_t>(o)]);
-    }
+    for (int o = 0; o < st_.star.num_octants(); ++o)
+      if (sc.inside & bit(o)) sc.inside_cells.push_back(st_.cell[static_cast<std::size_t>(o)]);
     return true;
   }
 
-  /// Cross-check (d): the sum over the loop's faces of the face's direction from its inside
-  /// octant to its outside (left) one, dotted with its sector's outward normal; negative when the
-  /// surfaces' normals point to the side the loop calls inside.
+  /// Cross-check (d): the sum over the loop's faces of the face's normal turned towards its outside
+  /// (left) octant, dotted with its sector's outward normal; negative when the surfaces' normals
+  /// point to the side the loop calls inside.
   double agreement(const StarInput& star, const std::vector<int>& choice) const {
     double agree = 0.0;
     for (std::size_t i = 0; i < choice.size(); ++i) {
       const Candidate& c = cand_[i][static_cast<std::size_t>(choice[i])];
       for (std::size_t k = 0; k + 1 < c.path.size(); ++k) {
-        const int lo = left_octant_of_arc(c.path[k], c.path[k + 1]);
-        const int axis = quarter_face_normal_axis(c.faces[k]);
-        agree += octant_sign(lo, axis) * star.normal[i][axis];
+        const int lo = st_.star.left_octant_of_arc(c.path[k], c.path[k + 1]);
+        const Vec3& fn = st_.star.faces()[static_cast<std::size_t>(c.faces[k])].normal;
+        const double side = fn.dot(st_.star.octants()[static_cast<std::size_t>(lo)].direction) > 0 ? 1.0 : -1.0;
+        agree += side * fn.dot(star.normal[i]);
       }
     }
     return agree;
   }
 
-  void recurse(const StarInput& star, std::size_t i, HalfEdgeMask cur_h, FaceMask cur_f, double acc) {
+  void recurse(const StarInput& star, std::size_t i, StarMask cur_h, StarMask cur_f, double acc) {
     const std::size_t n = star.end_of.size();
     if (i == n) {
       evaluate_leaf(star, acc);
@@ -259,13 +251,13 @@ class LoopSearch {
     for (std::size_t k = 0; k < cand_[i].size(); ++k) {
       const Candidate& c = cand_[i][k];
       if (acc + c.m + ub_[i + 1] <= best_ + kScoreEps) break;  // sorted by m: nothing better follows
-      HalfEdgeMask ph = 0;
-      for (std::size_t j = 1; j + 1 < c.path.size(); ++j) ph = static_cast<HalfEdgeMask>(ph | (1u << c.path[j]));
-      FaceMask pf = 0;
-      for (int q : c.faces) pf = static_cast<FaceMask>(pf | (1u << q));
+      StarMask ph = 0;
+      for (std::size_t j = 1; j + 1 < c.path.size(); ++j) ph |= bit(c.path[j]);
+      StarMask pf = 0;
+      for (int q : c.faces) pf |= bit(q);
       if ((ph & cur_h) || (pf & cur_f)) continue;
       chosen_[i] = static_cast<int>(k);
-      recurse(star, i + 1, static_cast<HalfEdgeMask>(cur_h | ph), static_cast<FaceMask>(cur_f | pf), acc + c.m);
+      recurse(star, i + 1, cur_h | ph, cur_f | pf, acc + c.m);
     }
   }
 
@@ -278,14 +270,14 @@ class LoopSearch {
       const HalfEdgePath& p = cand_[i][static_cast<std::size_t>(chosen_[i])].path;
       cycle.insert(cycle.end(), p.begin(), p.end() - 1);
     }
-    const CycleSplit split = split_cycle(cycle);
+    const CycleSplit split = st_.star.split_cycle(cycle);
     if (!split.valid) return;
     // The star runs counter-clockwise seen from outside the volume: the inside is on the right.
-    const OctantMask inside = split.right;
+    const StarMask inside = split.right;
     if (inside & used_inside_) return;
-    for (int o = 0; o < kOctants; ++o) {
+    for (int o = 0; o < st_.star.num_octants(); ++o) {
       const auto u = static_cast<std::size_t>(o);
-      if (inside & (1u << o)) {
+      if (inside & bit(o)) {
         if (st_.cell[u] == kNoGrid) return;
         if (respect_ && st_.cell_owner[u] != kNone && st_.cell_owner[u] != star.volume) return;
       } else if (respect_ && st_.cell_owner[u] == star.volume && star.volume != kNone) {
@@ -302,15 +294,15 @@ class LoopSearch {
   const std::vector<StarInput>& stars_;
   bool respect_;
   bool require_agree_;
-  HalfEdgeMask blocked_intermediate_ = 0;
-  HalfEdgeMask paired_ = 0, used_h_ = 0;
-  FaceMask used_f_ = 0;
-  OctantMask used_inside_ = 0;
+  StarMask blocked_intermediate_ = 0;
+  StarMask paired_ = 0, used_h_ = 0;
+  StarMask used_f_ = 0;
+  StarMask used_inside_ = 0;
   std::vector<int> he_;
   std::vector<std::vector<Candidate>> cand_;
   std::vector<double> ub_;
   std::vector<int> chosen_, best_choice_;
-  OctantMask best_inside_ = 0;
+  StarMask best_inside_ = 0;
   double best_ = -1.0;
 };
 
@@ -324,7 +316,7 @@ struct VertexSearchResult {
 };
 
 VertexSearchResult search_vertex(const NodeState& st, const std::vector<StarInput>& stars,
-                                 const std::vector<std::array<double, 6>>& mu, const std::vector<std::uint8_t>& allowed,
+                                 const std::vector<std::vector<double>>& mu, const std::vector<StarMask>& allowed,
                                  std::size_t max_pairings, bool respect_claims, bool require_agreement) {
   VertexSearchResult best;
   const std::vector<Pairing> pairings = rank_pairings(mu, max_pairings, allowed);
@@ -457,6 +449,36 @@ bool starts_straight(const BRep& brep, const Curve& cu, bool at_start, double re
   return true;
 }
 
+/// Per vertex, whether another vertex lies within two of its cells (then it keeps its nearest node:
+/// moving it to a corner in front of its arcs would only trade the arcs' ends for collisions with
+/// its neighbours). All false unless `needed`.
+std::vector<bool> crowded_vertices(std::span<const Vec3> points, const std::vector<double>& size, bool needed) {
+  const std::size_t n = points.size();
+  std::vector<bool> crowded(n, false);
+  if (!needed || n == 0) return crowded;
+  // Buckets of twice the largest cell size at a vertex: every pair within two cells of one of them
+  // lies in neighbouring buckets.
+  const double bucket = 2.0 * *std::max_element(size.begin(), size.end());
+  std::map<std::array<std::int64_t, 3>, std::vector<std::size_t>> buckets;
+  auto bucket_of = [&](const Vec3& p) {
+    std::array<std::int64_t, 3> b{};
+    for (int a = 0; a < 3; ++a) b[static_cast<std::size_t>(a)] = static_cast<std::int64_t>(std::floor(p[a] / bucket));
+    return b;
+  };
+  for (std::size_t v = 0; v < n; ++v) buckets[bucket_of(points[v])].push_back(v);
+  for (std::size_t v = 0; v < n; ++v) {
+    const auto b = bucket_of(points[v]);
+    for (int o = 0; o < 27 && !crowded[v]; ++o) {
+      const std::array<std::int64_t, 3> nb{b[0] + o % 3 - 1, b[1] + (o / 3) % 3 - 1, b[2] + o / 9 - 1};
+      auto it = buckets.find(nb);
+      if (it == buckets.end()) continue;
+      for (std::size_t w : it->second)
+        if (w != v && (points[w] - points[v]).norm() < 2 * size[v]) crowded[v] = true;
+    }
+  }
+  return crowded;
+}
+
 std::string where_text(const Vec3& p) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", p.x(), p.y(), p.z()); }
 
 }  // namespace
@@ -471,9 +493,10 @@ const CurveEndChoice* VertexEmbedding::find_end(VertexId v, CurveId c, bool at_s
   return nullptr;
 }
 
-std::vector<Int3> assign_vertex_nodes(const Grid& grid, std::span<const Vec3> points,
-                                      std::span<const std::vector<VertexId>> related, int search_radius,
-                                      std::vector<bool>* displaced, std::span<const std::vector<ArcFront>> fronts) {
+std::vector<GridIndex> assign_vertex_nodes(const BaseGrid& grid, std::span<const Vec3> points,
+                                           std::span<const std::vector<VertexId>> related, int search_radius,
+                                           std::vector<bool>* displaced,
+                                           std::span<const std::vector<ArcFront>> fronts) {
   const std::size_t n = points.size();
   if (related.size() != n) {
     throw InvalidInput(fmt::format("assign_vertex_nodes: {} relation lists for {} vertices", related.size(), n));
@@ -484,22 +507,25 @@ std::vector<Int3> assign_vertex_nodes(const Grid& grid, std::span<const Vec3> po
   if (!fronts.empty() && fronts.size() != n) {
     throw InvalidInput(fmt::format("assign_vertex_nodes: {} front lists for {} vertices", fronts.size(), n));
   }
-  std::vector<Int3> out(n);
+  std::vector<GridIndex> out(n, kNoGrid);
   std::vector<bool> moved(n, false);
-  // Whether a node at c lies behind the start of v's arc f (see `fronts`).
-  auto is_behind = [&](std::size_t v, const Int3& c, const ArcFront& f) {
-    const double eps = (1e-9 + f.tolerance) * grid.spacing();
+  // The cell size at each vertex (what "a cell" means for its rules).
+  std::vector<double> size(n);
+  for (std::size_t v = 0; v < n; ++v) size[v] = grid.cell_size(grid.containing_cell(points[v]));
+  // Whether node c lies behind the start of v's arc f (see `fronts`).
+  auto is_behind = [&](std::size_t v, GridIndex c, const ArcFront& f) {
+    const double eps = (1e-9 + f.tolerance) * size[v];
     return (grid.node_position(c) - points[v]).dot(f.direction) < -eps;
   };
-  // How many of v's curved curves a node at c lies behind.
-  auto behind = [&](std::size_t v, const Int3& c) {
+  // How many of v's curved curves node c lies behind.
+  auto behind = [&](std::size_t v, GridIndex c) {
     if (fronts.empty()) return 0;
     return static_cast<int>(
         std::count_if(fronts[v].begin(), fronts[v].end(), [&](const ArcFront& f) { return is_behind(v, c, f); }));
   };
   // Per curve, how many of its ends the wanted nodes so far lie behind.
   std::map<CurveId, int> ends_behind;
-  auto behind_twice = [&](std::size_t v, const Int3& c) {
+  auto behind_twice = [&](std::size_t v, GridIndex c) {
     return static_cast<int>(std::count_if(fronts[v].begin(), fronts[v].end(), [&](const ArcFront& f) {
       auto it = ends_behind.find(f.curve);
       return f.half_turn && it != ends_behind.end() && it->second > 0 && is_behind(v, c, f);
@@ -507,41 +533,21 @@ std::vector<Int3> assign_vertex_nodes(const Grid& grid, std::span<const Vec3> po
   };
   // Step 1: nearest nodes (in front of the vertex's arcs where given); the closest vertex per node
   // keeps it (order: distance, then id).
-  std::vector<Int3> want(n);
+  std::vector<GridIndex> want(n);
   std::vector<double> d2(n);
-  // Crowded vertices (another within two cells) keep their nearest node: moving them to a corner
-  // in front of their arcs would only trade the arcs' ends for collisions with their neighbours.
-  std::vector<bool> crowded(n, false);
-  if (!fronts.empty()) {
-    std::map<std::array<std::int64_t, 3>, std::vector<std::size_t>> buckets;  // 2-cell buckets
-    auto bucket_of = [&](const Vec3& p) {
-      std::array<std::int64_t, 3> b{};
-      for (int a = 0; a < 3; ++a) b[static_cast<std::size_t>(a)] = static_cast<std::int64_t>(std::floor(p[a] / (2 * grid.spacing())));
-      return b;
-    };
-    for (std::size_t v = 0; v < n; ++v) buckets[bucket_of(points[v])].push_back(v);
-    for (std::size_t v = 0; v < n; ++v) {
-      const auto b = bucket_of(points[v]);
-      for (int o = 0; o < 27 && !crowded[v]; ++o) {
-        const std::array<std::int64_t, 3> nb{b[0] + o % 3 - 1, b[1] + (o / 3) % 3 - 1, b[2] + o / 9 - 1};
-        auto it = buckets.find(nb);
-        if (it == buckets.end()) continue;
-        for (std::size_t w : it->second)
-          if (w != v && (points[w] - points[v]).norm() < 2 * grid.spacing()) crowded[v] = true;
-      }
-    }
-  }
+  const std::vector<bool> crowded = crowded_vertices(points, size, !fronts.empty());
+  // The corners of a cell in the order of their offset bits (x, then y, then z), from the VTK order.
+  static constexpr std::array<int, 8> kBitOrder{0, 1, 3, 2, 4, 5, 7, 6};
   for (std::size_t v = 0; v < n; ++v) {
     want[v] = grid.nearest_node(points[v]);
     if (!fronts.empty() && !fronts[v].empty() && !crowded[v]) {
-      const Int3 cell = grid.containing_cell(points[v]);
-      auto key_of = [&](const Int3& c) {
+      const auto corners = grid.cell_nodes(grid.containing_cell(points[v]));
+      auto key_of = [&](GridIndex c) {
         return std::tuple<int, int, double>{behind(v, c), behind_twice(v, c), dist2(grid, points[v], c)};
       };
       std::tuple<int, int, double> best = key_of(want[v]);
-      for (int o = 0; o < 8; ++o) {
-        const Int3 c{cell[0] + (o & 1), cell[1] + ((o >> 1) & 1), cell[2] + ((o >> 2) & 1)};
-        if (!grid.node_in_range(c)) continue;
+      for (int o : kBitOrder) {
+        const GridIndex c = corners[static_cast<std::size_t>(o)];
         const auto key = key_of(c);
         if (key < best) best = key, want[v] = c;
       }
@@ -557,54 +563,35 @@ std::vector<Int3> assign_vertex_nodes(const Grid& grid, std::span<const Vec3> po
   std::unordered_map<GridIndex, VertexId> taken;  // lookups only; never iterated
   std::vector<std::size_t> losers;
   for (std::size_t v : order) {
-    if (taken.try_emplace(grid.node_id(want[v]), static_cast<VertexId>(v)).second) {
+    if (taken.try_emplace(want[v], static_cast<VertexId>(v)).second) {
       out[v] = want[v];
     } else {
       losers.push_back(v);
     }
   }
   // Step 2: the others take the best free node near their wanted node.
-  auto adjacent_unrelated = [&](const Int3& c, std::size_t v) {
-    for (int h = 0; h < kHalfEdges; ++h) {
-      const Int3 nb = half_edge_far_node(c, h);
-      if (!grid.node_in_range(nb)) continue;
-      auto it = taken.find(grid.node_id(nb));
+  auto adjacent_unrelated = [&](GridIndex c, std::size_t v) {
+    for (GridIndex e : grid.node_edges(c)) {
+      auto it = taken.find(grid.other_node(e, c));
       if (it == taken.end()) continue;
       if (!std::binary_search(related[v].begin(), related[v].end(), it->second)) return true;
     }
     return false;
   };
-  const auto& cells = grid.cells();
   for (std::size_t v : losers) {
     bool found = false;
     for (std::int64_t r = std::max(search_radius, 1);; r *= 2) {
       std::tuple<int, double, GridIndex> best{4, 0.0, kNoGrid};
-      Int3 best_c{};
-      bool covers_grid = true;
-      std::array<std::int64_t, 3> lo{}, hi{};
-      for (std::size_t a = 0; a < 3; ++a) {
-        lo[a] = std::max<std::int64_t>(want[v][a] - r, 0);
-        hi[a] = std::min<std::int64_t>(want[v][a] + r, cells[a]);
-        if (lo[a] > 0 || hi[a] < cells[a]) covers_grid = false;
-      }
-      for (std::int64_t k = lo[2]; k <= hi[2]; ++k) {
-        for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
-          for (std::int64_t i = lo[0]; i <= hi[0]; ++i) {
-            const Int3 c{i, j, k};
-            const GridIndex id = grid.node_id(c);
-            if (taken.count(id)) continue;
-            const int front = crowded[v] ? 0 : std::min(behind(v, c), 1);
-            const std::tuple<int, double, GridIndex> key{(adjacent_unrelated(c, v) ? 2 : 0) + front,
-                                                         dist2(grid, points[v], c), id};
-            if (std::get<2>(best) == kNoGrid || key < best) {
-              best = key;
-              best_c = c;
-            }
-          }
-        }
+      bool covers_grid = false;
+      for (GridIndex c : grid.nodes_around(want[v], r, &covers_grid)) {
+        if (taken.count(c)) continue;
+        const int front = crowded[v] ? 0 : std::min(behind(v, c), 1);
+        const std::tuple<int, double, GridIndex> key{(adjacent_unrelated(c, v) ? 2 : 0) + front,
+                                                     dist2(grid, points[v], c), c};
+        if (std::get<2>(best) == kNoGrid || key < best) best = key;
       }
       if (std::get<2>(best) != kNoGrid) {
-        out[v] = best_c;
+        out[v] = std::get<2>(best);
         moved[v] = true;
         taken.emplace(std::get<2>(best), static_cast<VertexId>(v));
         found = true;
@@ -622,9 +609,8 @@ EmbedReport embed_vertices(const BRep& brep, const BRepQuery& query, Embedding& 
                            VertexEmbedding* result) {
   (void)query;
   EmbedReport report;
-  const Grid& grid = embedding.grid();
+  const BaseGrid& grid = embedding.grid();
   const GridTransform& xf = grid.transform();
-  const double h = grid.spacing();
   const Index nv = brep.num_vertices();
   VertexEmbedding local;
   VertexEmbedding& res = result ? *result : local;
@@ -657,11 +643,14 @@ EmbedReport embed_vertices(const BRep& brep, const BRepQuery& query, Embedding& 
   // behind the vertex lies past the curve's end; CAD curves keep the rule (docs/embedding.md).
   const bool exact_polylines = !(brep.info.tessellation_deflection > 0.0);
   std::vector<std::vector<ArcFront>> fronts(static_cast<std::size_t>(nv));
+  // The cell size at each vertex.
+  auto size_at = [&](VertexId v) { return grid.cell_size(grid.containing_cell(points[static_cast<std::size_t>(v)])); };
   for (CurveId c = 0; c < brep.num_curves(); ++c) {
     const Curve& cu = brep.curves[static_cast<std::size_t>(c)];
     if (cu.start == kNone || curve_is_straight(brep, cu)) continue;
     for (const bool at_start : {true, false}) {
       const VertexId v = at_start ? cu.start : cu.end;
+      const double h = size_at(v);
       if (exact_polylines && starts_straight(brep, cu, at_start, 4.0 * h)) continue;  // no arc start at v
       const Vec3 t = xf.vector_to_grid(curve_end_geometry(brep, c, at_start, 0.5 * h).direction);
       // Less than half a turn (with 0.1 pi to spare): a quarter cell behind still counts as in front.
@@ -671,21 +660,21 @@ EmbedReport embed_vertices(const BRep& brep, const BRepQuery& query, Embedding& 
     }
   }
   std::vector<bool> displaced;
-  const std::vector<Int3> coords =
+  const std::vector<GridIndex> nodes =
       assign_vertex_nodes(grid, points, related, options.collision_search_radius, &displaced, fronts);
   Index moved = 0;
   for (VertexId v = 0; v < nv; ++v) {
     VertexChoice& vc = res.vertices[static_cast<std::size_t>(v)];
-    vc.coord = coords[static_cast<std::size_t>(v)];
     vc.displaced = displaced[static_cast<std::size_t>(v)];
     moved += vc.displaced ? 1 : 0;
-    const GridIndex node = grid.node_id(vc.coord);
+    const GridIndex node = nodes[static_cast<std::size_t>(v)];
     if (embedding.claim_node(node, v)) {
       vc.node = node;
     } else {
       vc.status = VertexStatus::NoNode;
       fail(v, "collision",
-           fmt::format("the grid node chosen for vertex {} is owned by vertex {}", v, embedding.node_owner(node)), 0.5 * h);
+           fmt::format("the grid node chosen for vertex {} is owned by vertex {}", v, embedding.node_owner(node)),
+           0.5 * grid.node_size(node));
     }
   }
   if (moved > 0) {
@@ -704,32 +693,39 @@ EmbedReport embed_vertices(const BRep& brep, const BRepQuery& query, Embedding& 
       report.notes.push_back(fmt::format("vertex {} ends no curve: only its node is embedded", v));
       continue;
     }
-    if (ends.size() > 6) {
+    const NodeState st = node_state(embedding, vc.node);
+    if (static_cast<int>(ends.size()) > st.star.num_half_edges()) {
       vc.status = VertexStatus::Valence;
       fail(v, "valence",
-           fmt::format("vertex {} has {} curve ends but a Cartesian grid node has only 6 edges", v, ends.size()), 0.0);
+           grid.adaptive()
+               ? fmt::format("vertex {} has {} curve ends but its grid node has only {} edges", v, ends.size(),
+                             st.star.num_half_edges())
+               : fmt::format("vertex {} has {} curve ends but a Cartesian grid node has only 6 edges", v, ends.size()),
+           0.0);
       continue;
     }
+    const double h = grid.node_size(vc.node);
 
     // Step (b): geometry (facets, model units -> grid space) and mu per curve end and half-edge.
-    const Vec3 node_pos = grid.node_position(vc.coord);
-    std::vector<std::array<double, 6>> mu(ends.size());
+    const Vec3 node_pos = grid.node_position(vc.node);
+    std::vector<Vec3> directions;
+    for (const NodeStar::HalfEdge& he : st.star.half_edges()) directions.push_back(he.direction);
+    std::vector<std::vector<double>> mu(ends.size());
     for (std::size_t i = 0; i < ends.size(); ++i) {
       const CurveEndGeometry g = curve_end_geometry(brep, ends[i].curve, ends[i].at_start, 0.5 * h);
-      mu[i] = half_edge_mu(node_pos, h, xf.vector_to_grid(g.direction), xf.to_grid(g.point));
+      mu[i] = half_edge_mu(directions, node_pos, h, xf.vector_to_grid(g.direction), xf.to_grid(g.point));
     }
-    const NodeState st = node_state(embedding, vc.coord);
     auto allowed_masks = [&](bool respect) {
-      std::vector<std::uint8_t> allowed(ends.size(), 0);
+      std::vector<StarMask> allowed(ends.size(), 0);
       for (std::size_t i = 0; i < ends.size(); ++i) {
         const Curve& cu = brep.curves[static_cast<std::size_t>(ends[i].curve)];
         const VertexId other = ends[i].at_start ? cu.end : cu.start;
-        for (int he = 0; he < kHalfEdges; ++he) {
+        for (int he = 0; he < st.star.num_half_edges(); ++he) {
           const auto u = static_cast<std::size_t>(he);
           if (st.edge[u] == kNoGrid) continue;
           if (respect && st.edge_owner[u] != kNone && st.edge_owner[u] != ends[i].curve) continue;
           if (respect && st.far_owner[u] != kNone && st.far_owner[u] != other) continue;
-          allowed[i] = static_cast<std::uint8_t>(allowed[i] | (1u << he));
+          allowed[i] |= bit(he);
         }
         // A curve whose other vertex sits on an adjacent node, and the only curve between the two
         // vertices: its chain is the one grid edge between them, so that edge is the only choice.
@@ -738,9 +734,9 @@ EmbedReport embed_vertices(const BRep& brep, const BRepQuery& query, Embedding& 
           return (e.at_start ? c2.end : c2.start) == other;
         });
         if (respect && other != v && joining == 1) {
-          std::uint8_t direct = 0;
-          for (int he = 0; he < kHalfEdges; ++he)
-            if (st.far_owner[static_cast<std::size_t>(he)] == other) direct = static_cast<std::uint8_t>(1u << he);
+          StarMask direct = 0;
+          for (int he = 0; he < st.star.num_half_edges(); ++he)
+            if (st.far_owner[static_cast<std::size_t>(he)] == other) direct = bit(he);
           if ((allowed[i] & direct) != 0) allowed[i] = direct;
         }
       }

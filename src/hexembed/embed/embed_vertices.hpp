@@ -11,7 +11,7 @@
 #include "hexembed/brep/query.hpp"
 #include "hexembed/core/progress.hpp"
 #include "hexembed/embed/embedding.hpp"
-#include "hexembed/embed/node_graph.hpp"
+#include "hexembed/embed/node_star.hpp"
 
 #include <cstddef>
 #include <span>
@@ -24,20 +24,20 @@ struct VertexOptions {
   /// How many of the best curve -> half-edge pairings (by the sum of mu) are tried for a face loop
   /// (the paper: "a limited number of edge-curve pairings will need to be tested").
   std::size_t max_pairings = 24;
-  /// Collision resolution searches free nodes within this many lattice steps (Chebyshev distance)
-  /// of a vertex's nearest node first, and the whole grid only when none is free there.
+  /// Collision resolution searches free nodes within this many cells (per axis, in the cell size at
+  /// the vertex) of a vertex's nearest node first, then in boxes twice as large, up to the whole grid.
   int collision_search_radius = 2;
   ProgressFn progress;
 };
 
 /// Step (a) on its own: where each vertex goes. `points` are the vertices' positions in grid space;
 /// `related[v]` lists (sorted) the vertices sharing a curve with v. Each vertex takes its nearest
-/// node (`Grid::nearest_node`); when several want one node the closest keeps it (ties: lower id)
+/// node (`BaseGrid::nearest_node`); when several want one node the closest keeps it (ties: lower id)
 /// and the others, in order of their distance to their wanted node (then id), take the nearest free
-/// node within `search_radius` lattice steps, preferring nodes not adjacent (one grid edge away) to
-/// the node of a vertex they do not share a curve with, then the smaller distance, then the smaller
-/// node id. Nodes adjacent to a related vertex are allowed (the curve between them can be that
-/// edge). Returns the lattice coordinate per vertex; `displaced[v]` (optional output) is set for
+/// node within `search_radius` cells (per axis) of it, preferring nodes not adjacent (one grid edge
+/// away) to the node of a vertex they do not share a curve with, then the smaller distance, then the
+/// smaller node id. Nodes adjacent to a related vertex are allowed (the curve between them can be
+/// that edge). Returns the node per vertex; `displaced[v]` (optional output) is set for
 /// the vertices moved off their nearest node. Throws InvalidInput for size mismatches and
 /// ResourceError when there are more vertices than nodes.
 ///
@@ -63,16 +63,16 @@ struct ArcFront {
   /// A half circle or longer arc (no tolerance): its two ends are kept from both lying behind it.
   bool half_turn = false;
 };
-std::vector<Int3> assign_vertex_nodes(const Grid& grid, std::span<const Vec3> points,
-                                      std::span<const std::vector<VertexId>> related, int search_radius,
-                                      std::vector<bool>* displaced = nullptr,
-                                      std::span<const std::vector<ArcFront>> fronts = {});
+std::vector<GridIndex> assign_vertex_nodes(const BaseGrid& grid, std::span<const Vec3> points,
+                                           std::span<const std::vector<VertexId>> related, int search_radius,
+                                           std::vector<bool>* displaced = nullptr,
+                                           std::span<const std::vector<ArcFront>> fronts = {});
 
 /// What the stage chose for one curve end at a vertex.
 struct CurveEndChoice {
   CurveId curve = kNone;
   bool at_start = true;            ///< the curve leaves the vertex at its start
-  int half_edge = -1;              ///< node_graph numbering (0..5), -1 when not embedded
+  int half_edge = -1;              ///< NodeStar numbering, -1 when not embedded
   GridIndex grid_edge = kNoGrid;   ///< the grid edge claimed for the curve
   double mu = 0.0;                 ///< eq. 1 value of the chosen pairing
 };
@@ -80,8 +80,8 @@ struct CurveEndChoice {
 /// The face path chosen for one surface sector of a star.
 struct SectorChoice {
   SurfaceId surface = kNone;
-  nodegraph::HalfEdgePath path;     ///< half-edges from curve i's to curve i+1's (star order)
-  std::vector<int> quarter_faces;   ///< the path's quarter faces (node_graph numbering)
+  HalfEdgePath path;                ///< half-edges from curve i's to curve i+1's (star order)
+  std::vector<int> quarter_faces;   ///< the path's quarter faces (NodeStar numbering)
   std::vector<GridIndex> grid_faces;///< the same as grid face ids (claimed for `surface`)
   double m = 0.0;                   ///< eq. 2 value (normalised, see path_metric)
   int ideal_faces = 0;              ///< J of eq. 3
@@ -91,7 +91,7 @@ struct SectorChoice {
 struct StarChoice {
   VolumeId volume = kNone;
   std::vector<SectorChoice> sectors;   ///< per star surface, in star order
-  nodegraph::OctantMask inside = 0;    ///< octants on the inside (right) side of the loop
+  StarMask inside = 0;                 ///< octants on the inside (right) side of the loop
   std::vector<GridIndex> inside_cells; ///< their cells (owned by `volume`), ascending octant
   bool normals_agree = true;           ///< the surfaces' normals point to the outside side
 };
@@ -100,7 +100,7 @@ struct StarChoice {
 enum class VertexStatus {
   Embedded,    ///< node, half-edges, faces and cells claimed
   NoCurves,    ///< a vertex ending no curve: only the node is claimed
-  Valence,     ///< more than 6 curve ends: only the node is claimed
+  Valence,     ///< more curve ends than the node has edges: only the node is claimed
   NoFaceLoop,  ///< no tried pairing admits a face loop: only the node is claimed
   Collision,   ///< a loop exists only through grid entities owned by others: only the node is claimed
   NoNode,      ///< no free node was found (or claimed) for the vertex
@@ -109,7 +109,6 @@ enum class VertexStatus {
 /// Everything chosen for one vertex (what curve and surface embedding start from).
 struct VertexChoice {
   GridIndex node = kNoGrid;
-  Int3 coord{0, 0, 0};                 ///< the node's lattice coordinate
   bool displaced = false;              ///< moved off its nearest node by collision resolution
   VertexStatus status = VertexStatus::NoNode;
   std::vector<CurveEndChoice> ends;    ///< the vertex's curve ends, sorted by (curve, start end first)

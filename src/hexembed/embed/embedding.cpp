@@ -6,19 +6,20 @@
 
 namespace hexembed {
 
-Embedding::Embedding(const Grid& grid) : grid_(grid) {
+Embedding::Embedding(const BaseGrid& grid) : grid_(grid) {
   const GridIndex n = grid.num_cells();
   require_memory(static_cast<std::uint64_t>(n) * sizeof(VolumeId), "the grid's per-cell ownership array");
   cell_owner_.assign(static_cast<std::size_t>(n), kNone);
 }
 
-void EmbedReport::fail(const Grid& grid, EntityRef entity, std::string kind, const Vec3& where_grid, std::string reason) {
+void EmbedReport::fail(const BaseGrid& grid, EntityRef entity, std::string kind, const Vec3& where_grid,
+                       std::string reason) {
   EntityDiagnostic d;
   d.entity = entity;
   d.kind = std::move(kind);
   d.where = grid.transform().to_model(where_grid);
   d.reason = std::move(reason);
-  d.suggested_cell_size = 0.5 * grid.spacing();
+  d.suggested_cell_size = 0.5 * grid.cell_size(grid.containing_cell(where_grid));
   failures.push_back(std::move(d));
 }
 

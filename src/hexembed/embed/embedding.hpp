@@ -9,7 +9,7 @@
 /// that no vertex owns is implicitly the curve's; the mesh stage derives that.
 
 #include "hexembed/brep/brep.hpp"
-#include "hexembed/grid/grid.hpp"
+#include "hexembed/grid/base_grid.hpp"
 
 #include <cstdint>
 #include <string>
@@ -28,9 +28,11 @@ class Embedding {
   Embedding() = default;
   /// Allocates the dense cell array for `grid` (all cells unowned). Throws ResourceError when the
   /// machine lacks the memory (checked before allocating).
-  explicit Embedding(const Grid& grid);
+  explicit Embedding(const BaseGrid& grid);
+  /// The same on the uniform grid `grid`.
+  explicit Embedding(const Grid& grid) : Embedding(BaseGrid(grid)) {}
 
-  [[nodiscard]] const Grid& grid() const { return grid_; }
+  [[nodiscard]] const BaseGrid& grid() const { return grid_; }
 
   // --- cells (dense) ----------------------------------------------------------------------------
   /// The volume owning cell c; kNone when undecided, kExcluded when decided to be outside.
@@ -82,7 +84,7 @@ class Embedding {
   }
   static std::vector<std::pair<GridIndex, Index>> sorted(const Map& m);
 
-  Grid grid_;
+  BaseGrid grid_;
   std::vector<VolumeId> cell_owner_;
   Map node_owner_, edge_owner_, face_owner_;
 };
@@ -103,8 +105,8 @@ struct EmbedReport {
   [[nodiscard]] bool ok() const { return failures.empty(); }
 
   /// Appends a failure of `entity` located at grid-space point `where_grid` (stored in model units
-  /// through the grid's transform), suggesting half the grid's cell size.
-  void fail(const Grid& grid, EntityRef entity, std::string kind, const Vec3& where_grid, std::string reason);
+  /// through the grid's transform), suggesting half the size of the cell containing it.
+  void fail(const BaseGrid& grid, EntityRef entity, std::string kind, const Vec3& where_grid, std::string reason);
 };
 
 }  // namespace hexembed

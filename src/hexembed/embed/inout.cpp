@@ -154,18 +154,6 @@ bool triangle_meets_open_cell(const std::array<Vec3, 3>& tri, const Int3& c) {
 using VolumePair = std::pair<VolumeId, VolumeId>;
 VolumePair make_pair_sorted(VolumeId a, VolumeId b) { return a < b ? VolumePair{a, b} : VolumePair{b, a}; }
 
-/// The four edges bounding face `f` (edge ids).
-std::array<GridIndex, 4> face_edges(const Grid& grid, GridIndex f) {
-  const int a = Grid::axis_of(f), b = other1(a), d = other2(a);
-  const GridIndex n = Grid::base_node(f);
-  const Int3 c = grid.node_coord(n);
-  Int3 cb = c, cd = c;
-  cb[b] += 1;
-  cd[d] += 1;
-  return {Grid::edge_id(n, b), Grid::edge_id(n, d), Grid::edge_id(grid.node_id(cb), d),
-          Grid::edge_id(grid.node_id(cd), b)};
-}
-
 /// Nearest node of `candidates` (sorted grid node ids) to grid-space point `p` accepted by `ok`,
 /// searched in growing lattice shells around p; ties go to the lower id. kNoGrid when none.
 template <class Accept>
@@ -321,7 +309,7 @@ void mark_intersected_cells(const BRep& brep, const Grid& grid, std::vector<std:
 
 EmbedReport embed_inout(const BRepQuery& query, Embedding& embedding, const InOutOptions& options) {
   const BRep& brep = query.brep();
-  const Grid& grid = embedding.grid();
+  const Grid& grid = embedding.grid().uniform();
   const GridTransform& xf = grid.transform();
   const ProgressFn& progress = options.progress;
   const auto& cells0 = embedding.cell_owners();
@@ -508,7 +496,7 @@ EmbedReport embed_inout(const BRepQuery& query, Embedding& embedding, const InOu
     edge_surface.reserve(4 * faces.size());
     for (std::size_t i = 0; i < faces.size(); ++i)
       if (face_surface[i] != kNone)
-        for (GridIndex e : face_edges(grid, faces[i])) edge_surface.emplace_back(e, face_surface[i]);
+        for (GridIndex e : embedding.grid().face_edges(faces[i])) edge_surface.emplace_back(e, face_surface[i]);
     std::sort(edge_surface.begin(), edge_surface.end());
     edge_surface.erase(std::unique(edge_surface.begin(), edge_surface.end()), edge_surface.end());
     struct FeatureEdge {

@@ -1,7 +1,6 @@
 #include "hexembed/embed/metrics.hpp"
 
 #include "hexembed/core/errors.hpp"
-#include "hexembed/embed/node_graph.hpp"
 
 #include <fmt/format.h>
 
@@ -48,17 +47,13 @@ std::vector<double> mu_metric(std::span<const MuCandidate> candidates) {
   return w;
 }
 
-std::array<double, 6> half_edge_mu(const Vec3& node, double h, const Vec3& curve_dir, const Vec3& curve_point) {
+std::vector<double> half_edge_mu(std::span<const Vec3> directions, const Vec3& node, double h, const Vec3& curve_dir,
+                                 const Vec3& curve_point) {
   if (!(h > 0.0)) throw InvalidInput(fmt::format("half_edge_mu: cell size {} is not positive", h));
-  std::array<MuCandidate, 6> c;
-  for (int j = 0; j < 6; ++j) {
-    const Vec3 d = nodegraph::half_edge_direction(j);
-    c[static_cast<std::size_t>(j)] = {d, curve_dir, node + 0.5 * h * d, curve_point};
-  }
-  const std::vector<double> mu = mu_metric(c);
-  std::array<double, 6> out{};
-  std::copy(mu.begin(), mu.end(), out.begin());
-  return out;
+  std::vector<MuCandidate> c;
+  c.reserve(directions.size());
+  for (const Vec3& d : directions) c.push_back({d, curve_dir, node + 0.5 * h * d, curve_point});
+  return mu_metric(c);
 }
 
 int ideal_face_count(double theta) {
@@ -68,25 +63,20 @@ int ideal_face_count(double theta) {
   return 3;
 }
 
-Vec3 path_tangent(std::span<const int> faces) {
-  Vec3 sum = Vec3::Zero();
-  for (int q : faces) sum += nodegraph::quarter_face_tangent(q);
-  const double n = sum.norm();
-  // Cancelling tangents (|sum| tiny against the face count) have no direction.
-  if (faces.empty() || n <= 1e-12 * static_cast<double>(faces.size())) return Vec3::Zero();
-  return sum / n;
-}
-
 double path_metric(const Vec3& t_g, const Vec3& t_p, int j, int num_faces) {
   const double dot = mu_value(t_g, t_p, 1.0);
   return (1.0 + 0.5 * dot) / (1.5 * (1.0 + std::abs(static_cast<double>(j - num_faces))));
 }
 
-std::vector<Pairing> rank_pairings(std::span<const std::array<double, 6>> mu, std::size_t max_count,
-                                   std::span<const std::uint8_t> allowed) {
+std::vector<Pairing> rank_pairings(std::span<const std::vector<double>> mu, std::size_t max_count,
+                                   std::span<const std::uint64_t> allowed) {
   const std::size_t k = mu.size();
-  if (k > 6) {
-    throw InvalidInput(fmt::format("rank_pairings: {} curve ends cannot be paired with the 6 edges of a grid node", k));
+  const std::size_t m = k == 0 ? 0 : mu[0].size();
+  for (const auto& row : mu)
+    if (row.size() != m) throw InvalidInput("rank_pairings: rows of mu differ in length");
+  if (k > m || m > 64) {
+    throw InvalidInput(
+        fmt::format("rank_pairings: {} curve ends cannot be paired with the {} edges of a grid node", k, m));
   }
   if (!allowed.empty() && allowed.size() != k) {
     throw InvalidInput(fmt::format("rank_pairings: {} allowed masks for {} curve ends", allowed.size(), k));
@@ -95,21 +85,22 @@ std::vector<Pairing> rank_pairings(std::span<const std::array<double, 6>> mu, st
   std::vector<Pairing> all;
   std::vector<int> cur;
   cur.reserve(k);
-  auto recurse = [&](auto&& self, unsigned used, double score) -> void {
+  auto recurse = [&](auto&& self, std::uint64_t used, double score) -> void {
     const std::size_t i = cur.size();
     if (i == k) {
       all.push_back({cur, score});
       return;
     }
-    for (int h = 0; h < 6; ++h) {
-      if (used & (1u << h)) continue;
-      if (!allowed.empty() && !(allowed[i] & (1u << h))) continue;
-      cur.push_back(h);
-      self(self, used | (1u << h), score + mu[i][static_cast<std::size_t>(h)]);
+    for (std::size_t h = 0; h < m; ++h) {
+      const std::uint64_t bit = std::uint64_t{1} << h;
+      if (used & bit) continue;
+      if (!allowed.empty() && !(allowed[i] & bit)) continue;
+      cur.push_back(static_cast<int>(h));
+      self(self, used | bit, score + mu[i][h]);
       cur.pop_back();
     }
   };
-  recurse(recurse, 0u, 0.0);
+  recurse(recurse, std::uint64_t{0}, 0.0);
   // Step 2: best first; sums quantised to 1e-12 so that near-equal sums (rounding noise of the
   // summation order) count as ties, broken by the sequence (a transitive, deterministic order).
   auto key = [](double s) { return std::llround(s * 1e12); };

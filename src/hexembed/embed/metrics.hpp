@@ -10,7 +10,6 @@
 
 #include "hexembed/core/types.hpp"
 
-#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -44,12 +43,13 @@ struct MuCandidate {
 /// Eq. 1 for every candidate: mu_j = (V_Mj . V_Gj) * w_j with the weights of `mu_weights`.
 [[nodiscard]] std::vector<double> mu_metric(std::span<const MuCandidate> candidates);
 
-/// Eq. 1 for the six half-edges (node_graph numbering +x, -x, +y, -y, +z, -z) at a grid node
+/// Eq. 1 for the half-edges at a grid node (`directions`: their unit directions, NodeStar order)
 /// against one curve end (4.1): V_Mj = half-edge direction, P_Mj = node + (h/2) * direction,
 /// V_G = `curve_dir` (the curve's first facet segment, outward from the vertex), P_G = `curve_point`
 /// (on the curve at arc length h/2 from the vertex). `node` and `curve_point` in the same frame,
-/// `h` the cell size in that frame's units (> 0).
-[[nodiscard]] std::array<double, 6> half_edge_mu(const Vec3& node, double h, const Vec3& curve_dir, const Vec3& curve_point);
+/// `h` the cell size at the node in that frame's units (> 0). Throws InvalidInput for h <= 0.
+[[nodiscard]] std::vector<double> half_edge_mu(std::span<const Vec3> directions, const Vec3& node, double h,
+                                               const Vec3& curve_dir, const Vec3& curve_point);
 
 /// Eq. 3: the ideal number of quarter faces J for a surface whose angle at the vertex between its
 /// two curves is `theta` (radians): 1 for theta <= 3pi/4, 2 for 3pi/4 < theta <= 5pi/4, 3 above.
@@ -57,10 +57,6 @@ struct MuCandidate {
 /// (the smaller count); exactly 5pi/4 gives J = 2. A quarter of a flat disc (pi/2) is 1, a half
 /// (pi, a straight curve through the vertex) 2, three quarters (3pi/2, a re-entrant corner) 3.
 [[nodiscard]] int ideal_face_count(double theta);
-
-/// The normalised mean outward tangent T_P of a path's quarter faces: the mean of
-/// `quarter_face_tangent` over `faces`, normalised (zero when empty or when the tangents cancel).
-[[nodiscard]] Vec3 path_tangent(std::span<const int> faces);
 
 /// Eq. 2: how well a face path of `num_faces` quarter faces with mean outward tangent `t_p`
 /// matches a surface with tangent `t_g` (the in-surface direction bisecting its two curves) and
@@ -74,17 +70,18 @@ struct MuCandidate {
 
 /// One assignment of curve ends to distinct half-edges with the sum of its mu values.
 struct Pairing {
-  std::vector<int> half_edge;  ///< per curve end (the rows of `mu`), a half-edge 0..5, all distinct
+  std::vector<int> half_edge;  ///< per curve end (the rows of `mu`), a half-edge index, all distinct
   double score = 0.0;          ///< sum over ends of mu[end][half_edge[end]]
 };
 
-/// Ranks every injective pairing of k = mu.size() curve ends (k <= 6) to the 6 half-edges by the
-/// sum of mu, best first (paper 4.1: 6!/(6-k)! permutations, at most 720). Ties (sums equal to
-/// 1e-12) are broken by the half-edge sequence, lexicographically smallest first, so the order is
-/// deterministic. `allowed[i]` (optional, one mask per end, bit h = half-edge h allowed) removes
-/// pairings using a forbidden half-edge. At most `max_count` pairings are returned.
-/// k = 0 gives one empty pairing. Throws InvalidInput for k > 6 or a wrong `allowed` size.
-[[nodiscard]] std::vector<Pairing> rank_pairings(std::span<const std::array<double, 6>> mu, std::size_t max_count,
-                                                 std::span<const std::uint8_t> allowed = {});
+/// Ranks every injective pairing of k = mu.size() curve ends to the m half-edges of a node (every
+/// row of `mu` has m entries, m <= 64) by the sum of mu, best first (paper 4.1: m!/(m-k)!
+/// permutations, 720 at a Cartesian node). Ties (sums equal to 1e-12) are broken by the half-edge
+/// sequence, lexicographically smallest first, so the order is deterministic. `allowed[i]`
+/// (optional, one mask per end, bit h = half-edge h allowed) removes pairings using a forbidden
+/// half-edge. At most `max_count` pairings are returned. k = 0 gives one empty pairing. Throws
+/// InvalidInput for k > m, rows of different lengths or a wrong `allowed` size.
+[[nodiscard]] std::vector<Pairing> rank_pairings(std::span<const std::vector<double>> mu, std::size_t max_count,
+                                                 std::span<const std::uint64_t> allowed = {});
 
 }  // namespace hexembed

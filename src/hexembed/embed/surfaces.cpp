@@ -1,10 +1,9 @@
 #include "hexembed/embed/surfaces.hpp"
 
-#include "hexembed/embed/edge_star.hpp"
-
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <deque>
 #include <map>
 #include <set>
@@ -15,33 +14,23 @@ namespace hexembed {
 
 namespace {
 
-/// The cell of octant o (bit a = positive side along axis a) at node coordinate n, or kNoGrid.
-GridIndex octant_cell(const Grid& grid, const Int3& n, int o) {
-  Int3 c = n;
-  for (int a = 0; a < 3; ++a)
-    if (!((o >> a) & 1)) c[a] -= 1;
-  return grid.cell_in_range(c) ? grid.cell_id(c) : kNoGrid;
-}
-
-/// Face-connected components within a 2x2x2 block restricted to `mask`: their number.
-int block_components(std::uint8_t mask) {
+/// Components of the cells of `set` linked by `adjacency` (bit j of adjacency[i]: cells i and j
+/// share a face at the block's node): their number.
+int block_components(StarMask set, std::span<const StarMask> adjacency) {
   int count = 0;
-  std::uint8_t seen = 0;
-  for (int s = 0; s < 8; ++s) {
-    if (!((mask >> s) & 1) || ((seen >> s) & 1)) continue;
+  StarMask seen = 0;
+  for (std::size_t s = 0; s < adjacency.size(); ++s) {
+    const StarMask bs = StarMask{1} << s;
+    if (!(set & bs) || (seen & bs)) continue;
     ++count;
-    int stack[8], top = 0;
-    stack[top++] = s;
-    seen |= static_cast<std::uint8_t>(1u << s);
-    while (top) {
-      const int o = stack[--top];
-      for (int a = 0; a < 3; ++a) {
-        const int p = o ^ (1 << a);
-        if (((mask >> p) & 1) && !((seen >> p) & 1)) {
-          seen |= static_cast<std::uint8_t>(1u << p);
-          stack[top++] = p;
-        }
-      }
+    StarMask frontier = bs;
+    seen |= bs;
+    while (frontier) {
+      const int o = std::countr_zero(frontier);
+      frontier &= frontier - 1;
+      const StarMask next = adjacency[static_cast<std::size_t>(o)] & set & ~seen;
+      seen |= next;
+      frontier |= next;
     }
   }
   return count;
@@ -50,68 +39,84 @@ int block_components(std::uint8_t mask) {
 /// The labels of the grid cells during this stage: a volume id, or negative for outside.
 class Labels {
  public:
-  Labels(Embedding& e) : emb_(e), grid_(e.grid()) {}
+  explicit Labels(Embedding& e) : emb_(e) {}
   VolumeId at(GridIndex c) const { return c == kNoGrid ? kExcluded : emb_.cell_owner(c); }
   void set(GridIndex c, VolumeId v) { emb_.set_cell_owner(c, v); }
-  /// Mask of the octants at node coordinate n that belong to v.
-  std::uint8_t mask(const Int3& n, VolumeId v) const {
-    std::uint8_t m = 0;
-    for (int o = 0; o < 8; ++o)
-      if (at(octant_cell(grid_, n, o)) == v) m |= static_cast<std::uint8_t>(1u << o);
+  /// The cells of `block` that belong to v.
+  StarMask mask(const CellBlock& block, VolumeId v) const {
+    StarMask m = 0;
+    for (std::size_t o = 0; o < block.cells.size(); ++o)
+      if (at(block.cells[o]) == v) m |= StarMask{1} << o;
     return m;
   }
 
  private:
   Embedding& emb_;
-  const Grid& grid_;
 };
 
 }  // namespace
 
-bool manifold_octants(std::uint8_t mask) {
-  if (mask == 0 || mask == 0xFF) return true;
-  return block_components(mask) == 1 && block_components(static_cast<std::uint8_t>(~mask)) == 1;
+CellBlock cell_block(const BaseGrid& grid, GridIndex node) {
+  CellBlock b;
+  b.cells = grid.node_cells(node);
+  // The uniform grid: the octants of the 2x2x2 block, face neighbours differing in one sign bit.
+  for (std::size_t o = 0; o < b.cells.size(); ++o)
+    b.adjacency.push_back(StarMask{(1u << (o ^ 1)) | (1u << (o ^ 2)) | (1u << (o ^ 4))});
+  return b;
+}
+
+bool manifold_block(const CellBlock& block, StarMask set) {
+  const std::size_t n = block.cells.size();
+  const StarMask all = n == 64 ? ~StarMask{0} : (StarMask{1} << n) - 1;
+  set &= all;
+  if (set == 0 || set == all) return true;
+  const std::span<const StarMask> adj(block.adjacency.begin(), block.adjacency.size());
+  return block_components(set, adj) == 1 && block_components(all & ~set, adj) == 1;
 }
 
 GridIndex front_step(const Embedding& embedding, GridIndex e, GridIndex f, VolumeId v, FrontMove* move) {
-  const Grid& grid = embedding.grid();
+  const BaseGrid& grid = embedding.grid();
   if (move) *move = FrontMove::None;
-  const int k = face_index_at_edge(grid, e, f);
+  const EdgeRing cells = grid.edge_cells(e);
+  const EdgeRing faces = grid.edge_faces(e);
+  const int n = static_cast<int>(cells.size());
+  int k = -1;
+  for (int i = 0; i < n && k < 0; ++i)
+    if (faces[static_cast<std::size_t>(i)] == f) k = i;
   if (k < 0) return kNoGrid;
-  const auto cells = grid.edge_cells(e);
-  const auto faces = edge_faces(grid, e);
+  auto wrap = [n](int q) { return static_cast<std::size_t>(((q % n) + n) % n); };
   auto in = [&](int q) {
-    const GridIndex c = cells[static_cast<std::size_t>(((q % 4) + 4) % 4)];
+    const GridIndex c = cells[wrap(q)];
     return c != kNoGrid && embedding.cell_owner(c) == v;
   };
-  auto face = [&](int q) { return faces[static_cast<std::size_t>(((q % 4) + 4) % 4)]; };
-  // Face k lies between quadrants k-1 and k; exactly one of them is v's for a boundary face.
+  // Face k lies between cells k-1 and k; exactly one of them is v's for a boundary face.
   if (in(k) == in(k - 1)) return kNoGrid;
-  const int dirn = in(k) ? +1 : -1;  // M0 = quadrant k (walk counter-clockwise) or k-1 (clockwise)
+  const int dirn = in(k) ? +1 : -1;  // M0 = cell k (walk counter-clockwise) or k-1 (clockwise)
   const int m0 = dirn > 0 ? k : k - 1;
-  static constexpr FrontMove kMoves[3] = {FrontMove::Down, FrontMove::Forward, FrontMove::Up};
-  for (int step = 1; step <= 3; ++step) {
-    const int mi = m0 + dirn * step;  // M1, M2, M3
+  for (int step = 1; step < n; ++step) {
+    const int mi = m0 + dirn * step;  // M1, M2, ...
     if (!in(mi)) {
-      if (move) *move = kMoves[step - 1];
-      return dirn > 0 ? face(mi) : face(mi + 1);
+      // On a Cartesian edge (4 cells) the moves of Fig. 11: down, forward, up.
+      if (move) *move = step == 1 ? FrontMove::Down : step == 2 ? FrontMove::Forward : FrontMove::Up;
+      return dirn > 0 ? faces[wrap(mi)] : faces[wrap(mi + 1)];
     }
   }
   return kNoGrid;
 }
 
 bool boundary_run(const Embedding& embedding, GridIndex edge, VolumeId v, int* first, int* count) {
-  const auto cells = embedding.grid().edge_cells(edge);
+  const EdgeRing cells = embedding.grid().edge_cells(edge);
+  const std::size_t k = cells.size();
   int n = 0, start = -1, starts = 0;
-  for (int q = 0; q < 4; ++q) {
-    const GridIndex c = cells[static_cast<std::size_t>(q)];
-    const GridIndex p = cells[static_cast<std::size_t>((q + 3) % 4)];
+  for (std::size_t q = 0; q < k; ++q) {
+    const GridIndex c = cells[q];
+    const GridIndex p = cells[(q + k - 1) % k];
     const bool in = c != kNoGrid && embedding.cell_owner(c) == v;
     const bool prev_in = p != kNoGrid && embedding.cell_owner(p) == v;
     n += in;
-    if (in && !prev_in) start = q, ++starts;
+    if (in && !prev_in) start = static_cast<int>(q), ++starts;
   }
-  if (n == 0 || n == 4 || starts != 1) {
+  if (n == 0 || n == static_cast<int>(k) || starts != 1) {
     *count = 0;
     return false;
   }
@@ -123,7 +128,7 @@ bool boundary_run(const Embedding& embedding, GridIndex edge, VolumeId v, int* f
 EmbedReport label_cells(const BRepQuery& query, const std::vector<VolumeId>& classification, Embedding& embedding,
                         const SurfaceOptions& options) {
   const BRep& brep = query.brep();
-  const Grid& grid = embedding.grid();
+  const BaseGrid& grid = embedding.grid();
   const GridTransform& tf = grid.transform();
   const GridIndex ncell = grid.num_cells();
   EmbedReport report;
@@ -170,24 +175,24 @@ EmbedReport label_cells(const BRepQuery& query, const std::vector<VolumeId>& cla
     ++rounds;
     std::set<GridIndex> next;
     for (GridIndex n : work) {
-      const Int3 nc = grid.node_coord(n);
+      const CellBlock block = cell_block(grid, n);
       // Volumes present in this block.
       std::set<VolumeId> vols;
-      for (int o = 0; o < 8; ++o) {
-        const VolumeId v = labels.at(octant_cell(grid, nc, o));
+      for (GridIndex c : block.cells) {
+        const VolumeId v = labels.at(c);
         if (v >= 0) vols.insert(v);
       }
       for (VolumeId v : vols) {
-        const std::uint8_t m = labels.mask(nc, v);
-        if (manifold_octants(m)) continue;
+        const StarMask m = labels.mask(block, v);
+        if (manifold_block(block, m)) continue;
         // Candidate flips: undecided cells of the block, toggled in or out of v.
         GridIndex best = kNoGrid;
         bool best_fixes = false;
         double best_d = 0;
-        for (int o = 0; o < 8; ++o) {
-          const GridIndex c = octant_cell(grid, nc, o);
+        for (std::size_t o = 0; o < block.cells.size(); ++o) {
+          const GridIndex c = block.cells[o];
           if (c == kNoGrid || forced[static_cast<std::size_t>(c)] || flips[c] >= 2) continue;
-          const bool fixes = manifold_octants(static_cast<std::uint8_t>(m ^ (1u << o)));
+          const bool fixes = manifold_block(block, m ^ (StarMask{1} << o));
           const double d = distance_of(c);
           if (best == kNoGrid || (fixes && !best_fixes) || (fixes == best_fixes && d < best_d)) {
             best = c, best_fixes = fixes, best_d = d;
@@ -274,10 +279,10 @@ EmbedReport label_cells(const BRepQuery& query, const std::vector<VolumeId>& cla
     }
     if (forced_count == 0 && largest != kNone) keep[static_cast<std::size_t>(largest)] = true;
     if (largest == kNone) {
-      report.fail(grid, {Dim::Volume, v}, "empty volume", grid.origin(),
+      report.fail(grid, {Dim::Volume, v}, "empty volume", grid.uniform().origin(),
                   "no cell of the grid lies in this volume (a part thinner than a cell)");
     } else if (forced_count > 1) {
-      report.fail(grid, {Dim::Volume, v}, "volume split", grid.origin(),
+      report.fail(grid, {Dim::Volume, v}, "volume split", grid.uniform().origin(),
                   fmt::format("its cells fall into {} pieces (a section thinner than a cell)", forced_count));
     }
   }
@@ -291,7 +296,7 @@ EmbedReport label_cells(const BRepQuery& query, const std::vector<VolumeId>& cla
 
 EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const SurfaceOptions& options) {
   const BRep& brep = query.brep();
-  const Grid& grid = embedding.grid();
+  const BaseGrid& grid = embedding.grid();
   const GridTransform& tf = grid.transform();
   const GridIndex ncell = grid.num_cells();
   EmbedReport report;
@@ -335,7 +340,7 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
       const SurfaceId s = face_surface.at(f);
       VolumeId v = kNone;
       if (inner_cell(f, &v) == kNoGrid) continue;
-      for (GridIndex e : face_edges(grid, f)) {
+      for (GridIndex e : grid.face_edges(f)) {
         if (embedding.edge_owner(e) != kNone) continue;  // fronts stop at curves
         const GridIndex g = next_face(e, f, v);
         if (g == kNoGrid) continue;
@@ -385,7 +390,7 @@ EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const S
         q.pop_front();
         VolumeId w = kNone;
         if (inner_cell(g, &w) == kNoGrid) continue;
-        for (GridIndex e : face_edges(grid, g)) {
+        for (GridIndex e : grid.face_edges(g)) {
           if (embedding.edge_owner(e) != kNone) continue;
           const GridIndex n = next_face(e, g, w);
           if (n == kNoGrid || face_surface.count(n)) continue;

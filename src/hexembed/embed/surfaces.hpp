@@ -21,6 +21,7 @@
 #include "hexembed/brep/query.hpp"
 #include "hexembed/core/progress.hpp"
 #include "hexembed/embed/embedding.hpp"
+#include "hexembed/embed/node_star.hpp"
 
 #include <array>
 #include <cstdint>
@@ -34,10 +35,19 @@ struct SurfaceOptions {
   ProgressFn progress;
 };
 
-/// True when the boundary between the set cells and the others of a 2x2x2 block is a disc at the
-/// block's centre node: both the set octants and the unset octants are face-connected and neither
-/// is empty (octant bit a = positive side along axis a). 8-bit mask, bit o = octant o set.
-bool manifold_octants(std::uint8_t mask);
+/// The cells at one node (a 2x2x2 block on the uniform grid) and which of them share a face there.
+struct CellBlock {
+  NodeCells cells;                               ///< BaseGrid::node_cells order (kNoGrid off the grid)
+  FixedList<StarMask, kMaxNodeCells> adjacency;  ///< bit j of adjacency[i]: cells i and j share a face at the node
+};
+
+/// The block of cells at `node`.
+CellBlock cell_block(const BaseGrid& grid, GridIndex node);
+
+/// True when the boundary between the cells of `set` (bit i = block.cells[i]) and the other cells of
+/// the block is a disc at the block's node: both are face-connected, or one of them is empty. A cell
+/// off the grid counts as a cell outside the set.
+bool manifold_block(const CellBlock& block, StarMask set);
 
 /// Fills the undecided cells from `classification`,
 /// repairs the manifoldness (cells decided before the call never change) and keeps each volume's
@@ -49,14 +59,15 @@ EmbedReport label_cells(const BRepQuery& query, const std::vector<VolumeId>& cla
 /// over the boundary of the labelled cells; claims every boundary face for a surface.
 EmbedReport embed_surfaces(const BRepQuery& query, Embedding& embedding, const SurfaceOptions& options = {});
 
-/// The boundary faces of volume v around grid edge e as a run: the v cells around e (Grid::edge_cells
-/// order) when they are 1 to 3 contiguous ones; count 0 when e is not a manifold boundary edge of v.
+/// The boundary faces of volume v around grid edge e as a run: the v cells around e
+/// (BaseGrid::edge_cells order) when they are one contiguous run short of all of them; count 0 when
+/// e is not a manifold boundary edge of v.
 bool boundary_run(const Embedding& embedding, GridIndex edge, VolumeId v, int* first, int* count);
 
 /// How the front moves at a front edge (paper Fig. 11): rotating about the edge from the outer cell
-/// M3 of the current face through its inner cell M0, the next face leaves v right after M0 (Down:
+/// of the current face through its inner cell M0, the next face leaves v right after M0 (Down:
 /// a convex corner, no new cell), after the next cell M1 (Forward: a plane, one more cell) or after
-/// M2 (Up: a concave corner, two more cells).
+/// M2 or later (Up: a concave corner, two or more cells; at a Cartesian edge exactly two).
 enum class FrontMove { Down, Forward, Up, None };
 
 /// The next face of the front of volume v at grid edge `edge` after boundary face `face`

@@ -73,7 +73,7 @@ MeshTopology topology_of(const BRep& brep) {
 }
 
 HexMesh mesh_from_embedding(const BRep& brep, const Embedding& embedding, const MeshFromEmbeddingOptions& options) {
-  const Grid& grid = embedding.grid();
+  const Grid& grid = embedding.grid().uniform();
   const auto& dims = grid.cells();
   const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
   const std::int64_t layer_nodes = (nx + 1) * (ny + 1);

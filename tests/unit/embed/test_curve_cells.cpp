@@ -1,7 +1,6 @@
 // Cells and faces at curve edges (paper 4.2, Fig. 9, eq. 3).
 #include "hexembed/brep/primitives.hpp"
 #include "hexembed/embed/curve_cells.hpp"
-#include "hexembed/embed/edge_star.hpp"
 
 #include <gtest/gtest.h>
 
@@ -41,39 +40,12 @@ TEST(CurveCells, DihedralFrameOfABoxEdgeIsARightAngleWithAnInwardBisector) {
   }
 }
 
-TEST(CurveCells, IdealRunHasJCellsCentredOnTheBisector) {
-  // eq. 3: theta <= 3pi/4 -> 1 cell, up to 5pi/4 -> 2, above -> 3.
-  struct Case {
-    double theta, bisector;
-    int count, first;
-  };
-  const Case cases[] = {
-      {kPi / 2, kPi / 4, 1, 0},            // convex 90 degrees, bisector in quadrant 0 (+y+z)
-      {kPi / 2, 5 * kPi / 4, 1, 2},        // the same edge seen from the opposite quadrant
-      {kPi, kPi / 2, 2, 0},                // flat: two cells either side of the +z face
-      {3 * kPi / 2, kPi / 4 + kPi, 3, 1},  // concave 270 degrees: three cells centred on quadrant 2
-  };
-  for (const Case& c : cases) {
-    const CellRun run = ideal_run(frame_about_x(c.theta, c.bisector), 0);
-    EXPECT_EQ(run.count, c.count) << c.theta;
-    EXPECT_EQ(run.first, c.first) << c.theta;
-  }
-}
-
-TEST(CurveCells, RankedRunsAreAllTwelveDistinctRunsIdealFirst) {
-  const auto runs = ranked_runs(frame_about_x(kPi / 2, kPi / 4), 0);
-  std::set<std::pair<int, int>> seen;
-  for (const CellRun& r : runs) seen.insert({r.first, r.count});
-  EXPECT_EQ(seen.size(), 12u);
-  EXPECT_EQ(runs[0].count, 1);
-  EXPECT_EQ(runs[1].count, 1) << "other single cells come before runs of the wrong length";
-}
-
 TEST(CurveCells, RunFacesBoundTheRun) {
   const Grid grid(Vec3::Zero(), 1.0, {4, 4, 4});
+  const BaseGrid base(grid);
   const GridIndex e = Grid::edge_id(grid.node_id(1, 2, 2), 0);
-  const auto faces = edge_faces(grid, e);
-  const auto rf = run_faces(grid, e, {1, 2});  // quadrants 1 and 2
+  const EdgeRing faces = base.edge_faces(e);
+  const auto rf = run_faces(base, e, {1, 2});  // cells 1 and 2
   EXPECT_EQ(rf[0], faces[1]);
   EXPECT_EQ(rf[1], faces[3]);
 }

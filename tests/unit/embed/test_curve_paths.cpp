@@ -4,7 +4,7 @@
 #include "hexembed/embed/curve_paths.hpp"
 #include "hexembed/embed/embed_vertices.hpp"
 #include "hexembed/embed/inout.hpp"
-#include "hexembed/embed/node_graph.hpp"
+#include "hexembed/embed/node_star.hpp"
 #include "hexembed/embed/surfaces.hpp"
 
 #include <gtest/gtest.h>
@@ -38,10 +38,8 @@ std::unique_ptr<Staged> stage_brep(BRep brep, double h, bool on_boundary) {
   VertexEmbedding ve;
   EXPECT_TRUE(embed_vertices(s->brep, *s->query, *s->emb, {}, &ve).ok());
   for (const VertexChoice& vc : ve.vertices)
-    for (int o = 0; o < 8; ++o) {
-      const GridIndex c = nodegraph::octant_grid_cell(s->grid, vc.coord, o);
+    for (GridIndex c : s->emb->grid().node_cells(vc.node))
       if (c != kNoGrid && s->emb->cell_owner(c) == kNone) s->emb->set_cell_owner(c, kExcluded);
-    }
   if (on_boundary) {
     std::vector<VolumeId> cls;
     classify_cells(*s->query, s->grid, cls);

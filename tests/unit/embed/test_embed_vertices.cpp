@@ -23,6 +23,17 @@ Grid grid_over(const Vec3& origin, double h, const Vec3& hi) {
   return Grid(origin, h, n);
 }
 
+/// assign_vertex_nodes on the uniform grid `g`, as lattice coordinates.
+std::vector<Int3> assign_coords(const Grid& g, std::span<const Vec3> points,
+                                std::span<const std::vector<VertexId>> related, int radius,
+                                std::vector<bool>* displaced = nullptr,
+                                std::span<const std::vector<ArcFront>> fronts = {}) {
+  std::vector<Int3> out;
+  for (GridIndex n : assign_vertex_nodes(BaseGrid(g), points, related, radius, displaced, fronts))
+    out.push_back(g.node_coord(n));
+  return out;
+}
+
 /// Unit vector of a grid edge from `node` (its direction as seen from that node).
 Vec3 edge_dir_from(const Grid& g, GridIndex e, GridIndex node) {
   const auto en = g.edge_nodes(e);
@@ -34,7 +45,7 @@ Vec3 edge_dir_from(const Grid& g, GridIndex e, GridIndex node) {
 /// bookkeeping: each owned face at the node has exactly one adjacent cell of the volume; each owned
 /// edge at the node is between two owned faces; the node's owned edges are the vertex's curve ends.
 void check_vertex_neighbourhoods(const BRep& b, const Embedding& emb, const VertexEmbedding& ve) {
-  const Grid& g = emb.grid();
+  const Grid& g = emb.grid().uniform();
   for (VertexId v = 0; v < b.num_vertices(); ++v) {
     const VertexChoice& vc = ve.vertices[v];
     if (vc.status != VertexStatus::Embedded) continue;
@@ -81,14 +92,14 @@ StageRun run_stage(const BRep& b, Embedding& emb, const VertexOptions& opt = {})
 }
 
 void expect_box_corners(const BRep& b, const Embedding& emb, const VertexEmbedding& ve) {
-  const Grid& g = emb.grid();
+  const Grid& g = emb.grid().uniform();
   Vec3 centre = Vec3::Zero();
   for (VertexId v = 0; v < 8; ++v) centre += b.vertex_point(v) / 8.0;
   for (VertexId v = 0; v < 8; ++v) {
     const VertexChoice& vc = ve.vertices[v];
     ASSERT_EQ(vc.status, VertexStatus::Embedded) << "vertex " << v;
     // The node is the nearest to the corner.
-    EXPECT_EQ(vc.coord, g.nearest_node(b.vertex_point(v)));
+    EXPECT_EQ(g.node_coord(vc.node), g.nearest_node(b.vertex_point(v)));
     // 3 half-edges, each along its box edge (towards the other end of the curve).
     ASSERT_EQ(vc.ends.size(), 3u);
     for (const CurveEndChoice& e : vc.ends) {
@@ -177,7 +188,7 @@ TEST(EmbedVertices, CollisionOfCloseVertices) {
   Embedding emb(grid_over(Vec3(-0.5, -0.5, -0.5), 0.25, Vec3(1, 1, 0.1)));
   const StageRun r = run_stage(b, emb);
   std::set<GridIndex> nodes;
-  const Grid& g = emb.grid();
+  const Grid& g = emb.grid().uniform();
   for (VertexId v = 0; v < 8; ++v) {
     const VertexChoice& vc = r.ve.vertices[v];
     ASSERT_NE(vc.node, kNoGrid);
@@ -187,13 +198,13 @@ TEST(EmbedVertices, CollisionOfCloseVertices) {
     // The closer (bottom) corner keeps the nearest node; the top one moves.
     EXPECT_EQ(vc.displaced, !bottom);
     if (bottom) {
-      EXPECT_EQ(vc.coord, g.nearest_node(p));
+      EXPECT_EQ(g.node_coord(vc.node), g.nearest_node(p));
     } else {
       // Displaced to the nearest free node: the one above (adjacent only to its own bottom corner,
       // with which it shares a curve), not to a farther node.
       Int3 want = g.nearest_node(p);
       want[2] += 1;
-      EXPECT_EQ(vc.coord, want);
+      EXPECT_EQ(g.node_coord(vc.node), want);
     }
   }
   EXPECT_EQ(nodes.size(), 8u);  // collision-free
@@ -211,7 +222,7 @@ TEST(EmbedVertices, AssignNodesAvoidsUnrelatedNeighbours) {
   const std::vector<Vec3> pts{Vec3(2.0, 2.0, 2.0), Vec3(2.3, 2.0, 2.0), Vec3(1.8, 2.0, 2.1)};
   const std::vector<std::vector<VertexId>> related{{1}, {0}, {}};
   std::vector<bool> displaced;
-  const auto c = assign_vertex_nodes(g, pts, related, 2, &displaced);
+  const auto c = assign_coords(g, pts, related, 2, &displaced);
   EXPECT_EQ(c[0], (Int3{2, 2, 2}));
   EXPECT_FALSE(displaced[0]);
   EXPECT_TRUE(displaced[1]);
@@ -238,7 +249,7 @@ TEST(EmbedVertices, AssignNodesAvoidsUnrelatedNeighbours) {
       }
   EXPECT_EQ(c[2], want);
   EXPECT_FALSE(adjacent(c[2], c[0]));
-  EXPECT_THROW((void)assign_vertex_nodes(g, pts, std::vector<std::vector<VertexId>>(2), 2), InvalidInput);
+  EXPECT_THROW((void)assign_coords(g, pts, std::vector<std::vector<VertexId>>(2), 2), InvalidInput);
 }
 
 TEST(EmbedVertices, AssignNodesInFrontOfArcs) {
@@ -248,26 +259,25 @@ TEST(EmbedVertices, AssignNodesInFrontOfArcs) {
   const std::vector<Vec3> pts{Vec3(2.4, 2.3, 2.2)};
   const std::vector<std::vector<VertexId>> related{{}};
   const std::vector<std::vector<ArcFront>> none{{}};
-  EXPECT_EQ(assign_vertex_nodes(g, pts, related, 2, nullptr, none)[0], (Int3{2, 2, 2}));
+  EXPECT_EQ(assign_coords(g, pts, related, 2, nullptr, none)[0], (Int3{2, 2, 2}));
   const std::vector<std::vector<ArcFront>> plus_x{{{Vec3(1, 0, 0), 0}}};
-  EXPECT_EQ(assign_vertex_nodes(g, pts, related, 2, nullptr, plus_x)[0], (Int3{3, 2, 2}));
+  EXPECT_EQ(assign_coords(g, pts, related, 2, nullptr, plus_x)[0], (Int3{3, 2, 2}));
   // Two arcs leaving along +x and +y: the corner in front of both.
   const std::vector<std::vector<ArcFront>> xy{{{Vec3(1, 0, 0), 0}, {Vec3(0, 1, 0), 1}}};
-  EXPECT_EQ(assign_vertex_nodes(g, pts, related, 2, nullptr, xy)[0], (Int3{3, 3, 2}));
+  EXPECT_EQ(assign_coords(g, pts, related, 2, nullptr, xy)[0], (Int3{3, 3, 2}));
   // Opposite arcs (+x and -x): every corner is behind one of them; the nearest is kept.
   const std::vector<std::vector<ArcFront>> opposite{{{Vec3(1, 0, 0), 0}, {Vec3(-1, 0, 0), 1}}};
-  EXPECT_EQ(assign_vertex_nodes(g, pts, related, 2, nullptr, opposite)[0], (Int3{2, 2, 2}));
+  EXPECT_EQ(assign_coords(g, pts, related, 2, nullptr, opposite)[0], (Int3{2, 2, 2}));
   // With a tolerance of a quarter cell (an arc turning by less than half a turn) a node 0.2 cells
   // behind counts as in front: (2,2,2) is kept; 0.4 cells behind does not.
   const std::vector<std::vector<ArcFront>> tolerant{{{Vec3(1, 0, 0), 0, 0.25}}};
-  EXPECT_EQ(assign_vertex_nodes(g, std::vector<Vec3>{Vec3(2.2, 2.3, 2.2)}, related, 2, nullptr, tolerant)[0],
+  EXPECT_EQ(assign_coords(g, std::vector<Vec3>{Vec3(2.2, 2.3, 2.2)}, related, 2, nullptr, tolerant)[0],
             (Int3{2, 2, 2}));
-  EXPECT_EQ(assign_vertex_nodes(g, pts, related, 2, nullptr, tolerant)[0], (Int3{3, 2, 2}));
+  EXPECT_EQ(assign_coords(g, pts, related, 2, nullptr, tolerant)[0], (Int3{3, 2, 2}));
   // A vertex on a node is behind nothing: it stays.
   const std::vector<Vec3> on{Vec3(2, 2, 2)};
-  EXPECT_EQ(assign_vertex_nodes(g, on, related, 2, nullptr, plus_x)[0], (Int3{2, 2, 2}));
-  EXPECT_THROW((void)assign_vertex_nodes(g, pts, related, 2, nullptr, std::vector<std::vector<ArcFront>>(2)),
-               InvalidInput);
+  EXPECT_EQ(assign_coords(g, on, related, 2, nullptr, plus_x)[0], (Int3{2, 2, 2}));
+  EXPECT_THROW((void)assign_coords(g, pts, related, 2, nullptr, std::vector<std::vector<ArcFront>>(2)), InvalidInput);
 }
 
 // Two half circles between the same two vertices (a circle split at a diameter): at each vertex
@@ -283,7 +293,7 @@ TEST(EmbedVertices, AssignNodesKeepsAHalfCircleFromHavingBothEndsBehind) {
   const std::vector<std::vector<VertexId>> related{{1}, {0}};
   const std::vector<std::vector<ArcFront>> fronts{{{Vec3(0, 0, -1), 0, 0.0, true}, {Vec3(0, 0, 1), 1, 0.0, true}},
                                                   {{Vec3(0, 0, -1), 0, 0.0, true}, {Vec3(0, 0, 1), 1, 0.0, true}}};
-  const auto c = assign_vertex_nodes(g, pts, related, 2, nullptr, fronts);
+  const auto c = assign_coords(g, pts, related, 2, nullptr, fronts);
   // Vertex 0 keeps its nearest node (z = 2, behind curve 1 by 0.3, ties in y broken by distance);
   // vertex 1 takes z = 3, behind curve 0 by 0.7, though z = 2 is nearer.
   EXPECT_EQ(c[0][2], 2);
@@ -297,7 +307,7 @@ TEST(EmbedVertices, AssignNodesKeepsAHalfCircleFromHavingBothEndsBehind) {
   const std::vector<std::vector<ArcFront>> shorter{{{Vec3(0, 0, -1), 0}, {Vec3(0, 0, 1), 1}},
                                                    {{Vec3(0, 0, -1), 0}, {Vec3(0, 0, 1), 1}}};
   for (const auto& f : {separate, shorter}) {
-    const auto d = assign_vertex_nodes(g, pts, related, 2, nullptr, f);
+    const auto d = assign_coords(g, pts, related, 2, nullptr, f);
     EXPECT_EQ(d[0][2], 2);
     EXPECT_EQ(d[1][2], 2);
   }
@@ -320,9 +330,9 @@ TEST(EmbedVertices, CurveLeavingStraightIsNoArcStart) {
     const Vec3 p = b.vertex_point(v);
     if (std::abs(p.y() - 3.0) > 1e-9 || std::abs(p.z()) > 1e-9) continue;  // the top corners
     ++corners;
-    const Int3 want = emb.grid().nearest_node(emb.grid().transform().to_grid(p));
-    EXPECT_EQ(r.ve.vertices[v].coord, want) << "vertex " << v << " at " << p.transpose();
-    EXPECT_NEAR((emb.grid().node_position(r.ve.vertices[v].coord) - p).norm(), 0.183, 1e-9);
+    const GridIndex want = emb.grid().nearest_node(emb.grid().transform().to_grid(p));
+    EXPECT_EQ(r.ve.vertices[v].node, want) << "vertex " << v << " at " << p.transpose();
+    EXPECT_NEAR((emb.grid().node_position(r.ve.vertices[v].node) - p).norm(), 0.183, 1e-9);
   }
   EXPECT_EQ(corners, 2);
   check_vertex_neighbourhoods(b, emb, r.ve);
@@ -338,12 +348,12 @@ TEST(EmbedVertices, CurveBetweenAdjacentNodesTakesTheirEdge) {
   VertexEmbedding ve;
   const EmbedReport r = embed_vertices(b, q, emb, {}, &ve);
   ASSERT_TRUE(r.ok()) << r.failures[0].reason;
-  const Grid& g = emb.grid();
+  const Grid& g = emb.grid().uniform();
   int adjacent = 0;
   for (CurveId c = 0; c < b.num_curves(); ++c) {
     const Curve& cu = b.curves[static_cast<std::size_t>(c)];
-    const Int3 a = ve.vertices[static_cast<std::size_t>(cu.start)].coord;
-    const Int3 e = ve.vertices[static_cast<std::size_t>(cu.end)].coord;
+    const Int3 a = g.node_coord(ve.vertices[static_cast<std::size_t>(cu.start)].node);
+    const Int3 e = g.node_coord(ve.vertices[static_cast<std::size_t>(cu.end)].node);
     if (std::abs(a[0] - e[0]) + std::abs(a[1] - e[1]) + std::abs(a[2] - e[2]) != 1) continue;
     ++adjacent;
     const CurveEndChoice* s = ve.find_end(cu.start, c, true);
@@ -364,11 +374,12 @@ TEST(EmbedVertices, UnusedOctantsAreDecidedOutside) {
   const BRepQuery q(b);
   VertexEmbedding ve;
   ASSERT_TRUE(embed_vertices(b, q, emb, {}, &ve).ok());
+  const Grid& g = emb.grid().uniform();
   for (const VertexChoice& vc : ve.vertices) {
     int inside = 0, outside = 0;
     for (int o = 0; o < 8; ++o) {
-      const GridIndex c = emb.grid().cell_id(Int3{vc.coord[0] - 1 + (o & 1), vc.coord[1] - 1 + ((o >> 1) & 1),
-                                                  vc.coord[2] - 1 + ((o >> 2) & 1)});
+      const Int3 x = g.node_coord(vc.node);
+      const GridIndex c = g.cell_id(Int3{x[0] - 1 + (o & 1), x[1] - 1 + ((o >> 1) & 1), x[2] - 1 + ((o >> 2) & 1)});
       inside += emb.cell_owner(c) == 0;
       outside += emb.cell_owner(c) == kExcluded;
     }
@@ -412,14 +423,14 @@ TEST(EmbedVertices, PyramidApexValence4) {
   }
   EXPECT_EQ(sc.sectors.back().path.back(), sc.sectors.front().path.front());
   EXPECT_EQ(surfaces.size(), 4u);
-  const nodegraph::CycleSplit split = nodegraph::split_cycle(cycle);
+  const CycleSplit split = NodeStar::octahedron().split_cycle(cycle);
   ASSERT_TRUE(split.valid);
   EXPECT_EQ(split.right, sc.inside);
   // The inside octants lie below the apex (z < 0 side of the node), and include all 4 lower ones
   // or a subset consistent with the side faces; every inside cell centre is below the apex.
   ASSERT_FALSE(sc.inside_cells.empty());
   for (GridIndex c : sc.inside_cells) EXPECT_LT(emb.grid().cell_center(c).z(), 1.0);
-  for (int o = 4; o < 8; ++o) EXPECT_FALSE(sc.inside & (1u << o)) << "octant above the apex";
+  for (int o = 4; o < 8; ++o) EXPECT_FALSE(sc.inside & (StarMask{1} << o)) << "octant above the apex";
   EXPECT_TRUE(sc.normals_agree);
   check_vertex_neighbourhoods(b, emb, r.ve);
   // The base corners (valence 3) embed too.
@@ -482,14 +493,14 @@ TEST(EmbedVertices, ClaimsOfOthersAreRespected) {
   // the other corners are unaffected.
   const BRep b = box_brep(Vec3(0, 0, 0), Vec3(1, 1, 1), 1);
   Embedding emb(grid_over(Vec3(-0.5, -0.5, -0.5), 0.25, Vec3(1, 1, 1)));
-  const Grid& g = emb.grid();
+  const Grid& g = emb.grid().uniform();
   const Int3 corner = g.nearest_node(b.vertex_point(0));
   const CurveId foreign = 11;  // the z edge at (hi, hi): not incident to vertex 0
   std::vector<GridIndex> taken;
-  for (int h = 0; h < 6; ++h) {
-    const GridIndex e = nodegraph::half_edge_grid_edge(g, corner, h);
-    ASSERT_TRUE(emb.claim_edge(e, foreign));
-    taken.push_back(e);
+  const NodeStar star(emb.grid(), g.node_id(corner));
+  for (const NodeStar::HalfEdge& he : star.half_edges()) {
+    ASSERT_TRUE(emb.claim_edge(he.edge, foreign));
+    taken.push_back(he.edge);
   }
   const StageRun r = run_stage(b, emb);
   ASSERT_EQ(r.report.failures.size(), 1u);
@@ -501,10 +512,7 @@ TEST(EmbedVertices, ClaimsOfOthersAreRespected) {
   EXPECT_LT(d.suggested_cell_size, g.spacing());
   EXPECT_EQ(r.ve.vertices[0].status, VertexStatus::Collision);
   for (GridIndex e : taken) EXPECT_EQ(emb.edge_owner(e), foreign);
-  for (int o = 0; o < 8; ++o) {
-    const GridIndex c = nodegraph::octant_grid_cell(g, corner, o);
-    EXPECT_EQ(emb.cell_owner(c), kNone);
-  }
+  for (const NodeStar::Octant& o : star.octants()) EXPECT_EQ(emb.cell_owner(o.cell), kNone);
   for (VertexId v = 1; v < 8; ++v) EXPECT_EQ(r.ve.vertices[v].status, VertexStatus::Embedded);
 }
 

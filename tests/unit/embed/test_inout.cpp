@@ -59,7 +59,7 @@ VolumeId volume_of(const Embedding& e, GridIndex c) {
 
 /// The faces between cells of different owners (or owned vs off the grid), sorted.
 std::vector<GridIndex> boundary_faces(const Embedding& e) {
-  const Grid& g = e.grid();
+  const Grid& g = e.grid().uniform();
   std::set<GridIndex> out;
   for (GridIndex c = 0; c < g.num_cells(); ++c) {
     if (volume_of(e, c) == kNone) continue;

@@ -1,9 +1,9 @@
 // Front rules of the surface stage (paper 4.3, Fig. 11) and the manifold criterion of the repair.
 #include "hexembed/embed/surfaces.hpp"
-#include "hexembed/embed/edge_star.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bitset>
 
 using namespace hexembed;
@@ -38,11 +38,32 @@ Grid small_grid() { return Grid(Vec3::Zero(), 1.0, {4, 4, 4}); }
 
 }  // namespace
 
+/// The manifold test on the block of an interior node of the uniform grid.
+bool manifold_octants(unsigned mask) {
+  const Grid grid = small_grid();
+  return manifold_block(cell_block(BaseGrid(grid), grid.node_id(2, 2, 2)), mask);
+}
+
 TEST(ManifoldOctants, MatchesConnectivityOfBothSidesForAll256Blocks) {
   for (unsigned m = 0; m < 256; ++m) {
     const bool expected = m == 0 || m == 255 || (components(m) == 1 && components(~m & 0xFFu) == 1);
-    EXPECT_EQ(manifold_octants(static_cast<std::uint8_t>(m)), expected) << std::bitset<8>(m);
+    EXPECT_EQ(manifold_octants(m), expected) << std::bitset<8>(m);
   }
+}
+
+TEST(ManifoldOctants, BlockCellsAreTheOctantsAndTheirFaceNeighbours) {
+  const Grid grid = small_grid();
+  const BaseGrid base(grid);
+  const CellBlock b = cell_block(base, grid.node_id(2, 2, 2));
+  ASSERT_EQ(b.cells.size(), 8u);
+  for (std::size_t i = 0; i < 8; ++i)
+    for (std::size_t j = 0; j < 8; ++j) {
+      // Independent: two cells share a face when exactly 4 of their corners agree.
+      const auto ci = grid.cell_nodes(b.cells[i]), cj = grid.cell_nodes(b.cells[j]);
+      int shared = 0;
+      for (GridIndex x : ci) shared += static_cast<int>(std::count(cj.begin(), cj.end(), x));
+      EXPECT_EQ(((b.adjacency[i] >> j) & 1u) == 1u, i != j && shared == 4) << i << " " << j;
+    }
 }
 
 TEST(ManifoldOctants, ThePapersForbiddenConfigurations) {
@@ -56,14 +77,14 @@ TEST(ManifoldOctants, ThePapersForbiddenConfigurations) {
   EXPECT_TRUE(manifold_octants(0b00001011));
   // Seven of eight (a concave corner) is manifold; the complement of a diagonal pair is not.
   EXPECT_TRUE(manifold_octants(0b01111111));
-  EXPECT_FALSE(manifold_octants(static_cast<std::uint8_t>(~0b10000001u)));
+  EXPECT_FALSE(manifold_octants(~0b10000001u & 0xFFu));
 }
 
 TEST(FrontStep, DownForwardUpAsTheCellsAroundTheEdgeImply) {
   const Grid grid = small_grid();
   const GridIndex edge = Grid::edge_id(grid.node_id(1, 2, 2), 0);  // along x at y = z = 2
-  const auto cells = grid.edge_cells(edge);   // quadrants (+y+z), (-y+z), (-y-z), (+y-z)
-  const auto faces = edge_faces(grid, edge);  // face k between quadrants k-1 and k
+  const auto cells = grid.edge_cells(edge);                        // quadrants (+y+z), (-y+z), (-y-z), (+y-z)
+  const EdgeRing faces = BaseGrid(grid).edge_faces(edge);          // face k between quadrants k-1 and k
   // The current face: face 0 (towards +y), between quadrant 3 (outside) and quadrant 0 (inside).
   struct Case {
     std::array<bool, 4> in;
@@ -96,7 +117,7 @@ TEST(FrontStep, NotABoundaryFaceGivesNoMove) {
   Embedding emb(grid);
   for (GridIndex c : grid.edge_cells(edge)) emb.set_cell_owner(c, 0);
   FrontMove move = FrontMove::Up;
-  EXPECT_EQ(front_step(emb, edge, edge_faces(grid, edge)[0], 0, &move), kNoGrid);
+  EXPECT_EQ(front_step(emb, edge, BaseGrid(grid).edge_faces(edge)[0], 0, &move), kNoGrid);
   EXPECT_EQ(move, FrontMove::None);
 }
 

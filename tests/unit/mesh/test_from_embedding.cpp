@@ -125,7 +125,7 @@ Vec3 quad_normal(const HexMesh& m, const std::array<Index, 4>& q) {
 /// The structural checks every mesh of an embedding whose boundary faces are all owned passes.
 void check_structure(const Embedding& e, const HexMesh& m) {
   ASSERT_NO_THROW(validate_arrays(m));
-  const double h = e.grid().spacing();
+  const double h = e.grid().uniform().spacing();
   // Hexes: one per owned cell, positive Jacobian h^3 at every corner.
   ASSERT_EQ(m.num_hexes(), e.count_owned_cells());
   for (Index i = 0; i < m.num_hexes(); ++i)
