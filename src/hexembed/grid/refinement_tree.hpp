@@ -50,9 +50,10 @@ struct AdaptiveGridOptions {
 
 /// Deepest level an adaptive grid may have (3^12 = 531441 cells per base cell edge).
 inline constexpr int kMaxRefinementLevel = 12;
-/// Most hexes an adaptive grid may have: its ids are stored as int32 and it has fewer than 6 faces
-/// and 7 edges per hex, so that every id and every adjacency offset stays below 2^31.
-inline constexpr std::int64_t kMaxAdaptiveCells = 300'000'000;
+/// Most hexes an adaptive grid may have: its ids and adjacency offsets are int32, and the longest
+/// list, 4 entries per face (face corners, edge rings, node faces) at about 3 faces per hex, must stay
+/// below 2^31 (the build checks each count as well and throws ResourceError past it).
+inline constexpr std::int64_t kMaxAdaptiveCells = 150'000'000;
 
 /// The refined, balanced and valid 27-tree over a base grid.
 class RefinementTree {
