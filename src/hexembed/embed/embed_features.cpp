@@ -20,7 +20,7 @@ EmbedReport embed_features(const BRepQuery& query, Embedding& embedding, const F
 
   // Step 1: the side of the model each cell centre lies on (used only where no stage decides).
   std::vector<VolumeId> classification;
-  classify_cells(query, grid.uniform(), classification, options.progress);
+  classify_cells(query, grid, classification, options.progress);
 
   // Step 2: vertices (4.1). The octants at a vertex node that are not the volume's are outside.
   VertexEmbedding vertices;

@@ -250,6 +250,32 @@ void classify_cells(const BRepQuery& query, const Grid& grid, std::vector<Volume
   });
 }
 
+void classify_cells(const BRepQuery& query, const BaseGrid& grid, std::vector<VolumeId>& out,
+                    const ProgressFn& progress) {
+  const AdaptiveGrid* a = grid.refined();
+  if (!a) {
+    classify_cells(query, grid.uniform(), out, progress);
+    return;
+  }
+  // Step 1: the base grid's cells by columns; a cell of level 0 is one of them.
+  std::vector<VolumeId> base;
+  classify_cells(query, grid.uniform(), base, progress);
+  const GridTransform& xf = grid.transform();
+  out.assign(static_cast<std::size_t>(grid.num_cells()), kNone);
+  // Step 2: the refined cells (level 1 and up, and the transition templates' hexes) one by one.
+  batched_parallel_for(
+      grid.num_cells(), kQueryChunk, progress, "in-out: refined cells", 0.0, 1.0,
+      [&](std::int64_t c0, std::int64_t c1) {
+        for (std::int64_t c = c0; c < c1; ++c) {
+          const Vec3 centre = grid.cell_center(c);
+          out[static_cast<std::size_t>(c)] =
+              a->cell_level(c) == 0 && a->cell_kind(c) == AdaptiveGrid::CellKind::Regular
+                  ? base[static_cast<std::size_t>(grid.uniform().cell_id(grid.uniform().containing_cell(centre)))]
+                  : query.locate(xf.to_model(centre));
+        }
+      });
+}
+
 void mark_intersected_cells(const BRep& brep, const Grid& grid, std::vector<std::uint8_t>& out,
                             const ProgressFn& progress) {
   out.assign(static_cast<std::size_t>(grid.num_cells()), 0);

@@ -40,6 +40,13 @@ struct InOutOptions {
 void classify_cells(const BRepQuery& query, const Grid& grid, std::vector<VolumeId>& out,
                     const ProgressFn& progress = {});
 
+/// The same on any grid. The uniform grid as above; on an adaptive grid the cells of level 0 take
+/// their base cell's column classification and the refined ones (the deeper levels and the
+/// transition templates' hexes, all near features) `BRepQuery::locate` of their centre.
+/// Multithreaded over fixed chunks (the same result for any thread count). Throws Cancelled.
+void classify_cells(const BRepQuery& query, const BaseGrid& grid, std::vector<VolumeId>& out,
+                    const ProgressFn& progress = {});
+
 /// Marks the cells each surface triangle passes through (the "intersected" cells of Fig. 3, left).
 /// `out[c]` is set to 1 for such cells (0 elsewhere). Exact separating-axis test of each closed
 /// triangle (mapped to grid space) against the *open* cell: a triangle lying in a lattice plane, or

@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace hexembed {
 
@@ -101,6 +103,10 @@ NodeStar NodeStar::octahedron() {
 }
 
 NodeStar::NodeStar(const BaseGrid& grid, GridIndex node) : node_(node) {
+  if (grid.adaptive()) {
+    *this = from_adjacency(grid, node);
+    return;
+  }
   // The uniform grid: the octahedron, its elements resolved to grid ids arithmetically.
   fill_octahedron(half_edges_, faces_, octants_);
   const Grid& g = grid.uniform();
@@ -129,6 +135,92 @@ NodeStar::NodeStar(const BaseGrid& grid, GridIndex node) : node_(node) {
   const NodeCells cells = grid.node_cells(node);
   for (std::size_t o = 0; o < octants_.size(); ++o) octants_[o].cell = cells[o];
   index_faces();
+}
+
+namespace {
+
+/// The order key of a direction: an axis-parallel one gets its Cartesian half-edge number 0..5,
+/// any other 6.
+int axis_rank(const Vec3& d) {
+  for (int a = 0; a < 3; ++a)
+    if (std::abs(d[a]) > 1.0 - 1e-9) return 2 * a + (d[a] > 0 ? 0 : 1);
+  return 6;
+}
+
+/// The sign-bit index 0..7 of a direction towards a cube corner cell (all three components of one
+/// magnitude), 8 for any other.
+int corner_rank(const Vec3& d) {
+  const double m = std::abs(d[0]);
+  if (std::abs(std::abs(d[1]) - m) > 1e-9 * m || std::abs(std::abs(d[2]) - m) > 1e-9 * m) return 8;
+  return (d[0] > 0 ? 1 : 0) | (d[1] > 0 ? 2 : 0) | (d[2] > 0 ? 4 : 0);
+}
+
+}  // namespace
+
+NodeStar NodeStar::from_adjacency(const BaseGrid& grid, GridIndex node) {
+  NodeStar s;
+  s.node_ = node;
+  const Vec3 at = grid.node_position(node);
+  // Step 1: half-edges, axis-parallel ones first in the Cartesian order.
+  std::vector<std::pair<int, GridIndex>> edges;
+  for (GridIndex e : grid.node_edges(node)) edges.emplace_back(axis_rank(grid.edge_direction(e, node)), e);
+  std::sort(edges.begin(), edges.end());
+  for (const auto& [rank, e] : edges)
+    s.half_edges_.push_back({e, grid.other_node(e, node), grid.edge_direction(e, node)});
+  auto half_edge_of = [&](GridIndex far) {
+    for (std::size_t h = 0; h < s.half_edges_.size(); ++h)
+      if (s.half_edges_[h].far == far) return static_cast<int>(h);
+    throw std::logic_error("node star: a cell corner's edge is not an edge at the node");
+  };
+  // Step 2: octants, cube corners first by their sign bits; the cells' faces at the node.
+  std::vector<std::pair<int, GridIndex>> cells;
+  for (GridIndex c : grid.node_cells(node))
+    if (c != kNoGrid) cells.emplace_back(corner_rank((grid.cell_center(c) - at).normalized()), c);
+  std::sort(cells.begin(), cells.end());
+  std::vector<GridIndex> faces;
+  for (const auto& [rank, c] : cells) {
+    s.octants_.push_back({c, (grid.cell_center(c) - at).normalized()});
+    for (GridIndex f : grid.cell_faces(c)) {
+      const auto fn = grid.face_nodes(f);
+      if (std::find(fn.begin(), fn.end(), node) != fn.end()) faces.push_back(f);
+    }
+  }
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  const bool boundary = std::any_of(faces.begin(), faces.end(), [&](GridIndex f) {
+    const auto fc = grid.face_cells(f);
+    return fc[0] == kNoGrid || fc[1] == kNoGrid;
+  });
+  if (boundary) s.octants_.push_back({kNoGrid, Vec3::Zero()});  // everything off the domain
+  auto octant_of = [&](GridIndex c) {
+    if (c == kNoGrid) return static_cast<int>(s.octants_.size()) - 1;
+    for (std::size_t o = 0; o < s.octants_.size(); ++o)
+      if (s.octants_[o].cell == c) return static_cast<int>(o);
+    throw std::logic_error("node star: a face's cell is not a cell at the node");
+  };
+  // Step 3: quarter faces: each face's two edges at the node.
+  for (GridIndex f : faces) {
+    const auto fn = grid.face_nodes(f);
+    const auto i = static_cast<std::size_t>(std::find(fn.begin(), fn.end(), node) - fn.begin());
+    int a = half_edge_of(fn[(i + 1) % 4]), b = half_edge_of(fn[(i + 3) % 4]);
+    if (a > b) std::swap(a, b);
+    QuarterFace q;
+    q.face = f;
+    q.half_edges = {a, b};
+    const auto fc = grid.face_cells(f);
+    q.octants = {octant_of(fc[0]), octant_of(fc[1])};
+    q.tangent =
+        (s.half_edges_[static_cast<std::size_t>(a)].direction + s.half_edges_[static_cast<std::size_t>(b)].direction)
+            .normalized();
+    q.normal = grid.face_normal(f);
+    s.faces_.push_back(q);
+  }
+  std::sort(s.faces_.begin(), s.faces_.end(),
+            [](const QuarterFace& x, const QuarterFace& y) { return x.half_edges < y.half_edges; });
+  if (s.half_edges_.size() > 64 || s.faces_.size() > 64 || s.octants_.size() > 64)
+    throw std::logic_error("node star: more than 64 elements at a node");
+  s.index_faces();
+  return s;
 }
 
 void NodeStar::index_faces() {

@@ -62,8 +62,16 @@ class NodeStar {
   };
 
   /// The star of `node` in `grid`; on the uniform grid the octahedron in the Cartesian numbering
-  /// (elements off the grid are kept, with kNoGrid ids).
+  /// (elements off the grid are kept, with kNoGrid ids), elsewhere `from_adjacency`.
   NodeStar(const BaseGrid& grid, GridIndex node);
+  /// The star built from the grid's adjacency alone (any grid, any valence): half-edges are the
+  /// edges at the node, the axis-parallel ones first in the Cartesian order (+x, -x, ..., -z), then
+  /// the others by id; octants are the cells at the node, cube corners first by their sign bits,
+  /// then the others by id, plus one octant with cell kNoGrid standing for everything off the
+  /// domain when the node lies on its boundary; quarter faces are the faces at the node in
+  /// lexicographic order of their two half-edges. On a uniform grid's interior node this is the
+  /// octahedron of the constructor. Throws std::logic_error for a node of more than 64 elements.
+  static NodeStar from_adjacency(const BaseGrid& grid, GridIndex node);
   /// The Cartesian octahedron with no grid ids (for the combinatorics alone).
   static NodeStar octahedron();
 

@@ -59,9 +59,34 @@ class Labels {
 CellBlock cell_block(const BaseGrid& grid, GridIndex node) {
   CellBlock b;
   b.cells = grid.node_cells(node);
-  // The uniform grid: the octants of the 2x2x2 block, face neighbours differing in one sign bit.
-  for (std::size_t o = 0; o < b.cells.size(); ++o)
-    b.adjacency.push_back(StarMask{(1u << (o ^ 1)) | (1u << (o ^ 2)) | (1u << (o ^ 4))});
+  if (!grid.adaptive()) {
+    // The uniform grid: the octants of the 2x2x2 block, face neighbours differing in one sign bit.
+    for (std::size_t o = 0; o < b.cells.size(); ++o)
+      b.adjacency.push_back(StarMask{(1u << (o ^ 1)) | (1u << (o ^ 2)) | (1u << (o ^ 4))});
+    return b;
+  }
+  // Any grid: cells sharing a face that holds the node; a node on the domain's boundary gets one
+  // more entry (kNoGrid) for everything off the domain, adjacent to the cells with a boundary face
+  // there.
+  const std::size_t n = b.cells.size();
+  for (std::size_t i = 0; i < n; ++i) b.adjacency.push_back(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (GridIndex f : grid.cell_faces(b.cells[i])) {
+      const auto fn = grid.face_nodes(f);
+      if (std::find(fn.begin(), fn.end(), node) == fn.end()) continue;
+      const auto fc = grid.face_cells(f);
+      const GridIndex other = fc[0] == b.cells[i] ? fc[1] : fc[0];
+      if (other == kNoGrid && b.cells.size() == n) {
+        b.cells.push_back(kNoGrid);
+        b.adjacency.push_back(0);
+      }
+      std::size_t j = 0;
+      while (j < b.cells.size() && b.cells[j] != other) ++j;
+      if (j == b.cells.size() || j == i) continue;
+      b.adjacency[i] |= StarMask{1} << j;
+      b.adjacency[j] |= StarMask{1} << i;
+    }
+  }
   return b;
 }
 

@@ -1,6 +1,10 @@
 #include "hexembed/grid/base_grid.hpp"
 
+#include "hexembed/core/errors.hpp"
+
 #include <algorithm>
+#include <deque>
+#include <unordered_set>
 
 namespace hexembed {
 
@@ -12,22 +16,78 @@ Int3 lattice_step(Int3 c, int d) {
   return c;
 }
 
+/// A span of an adaptive grid's int32 ids as a fixed list of GridIndex.
+template <class List>
+List widen(std::span<const std::int32_t> ids) {
+  List out;
+  for (std::int32_t i : ids) out.push_back(i);
+  return out;
+}
+
 }  // namespace
+
+BaseGrid::BaseGrid(std::shared_ptr<const AdaptiveGrid> adaptive) : a_(std::move(adaptive)) {
+  if (!a_) throw InvalidInput("BaseGrid: no adaptive grid given");
+  grid_ = a_->base();
+}
+
+double BaseGrid::node_size(GridIndex n) const {
+  if (!a_) return grid_.spacing();
+  double h = a_->max_cell_size();
+  for (std::int32_t c : a_->node_cells(n)) h = std::min(h, a_->cell_size(c));
+  return h;
+}
+
+double BaseGrid::edge_size(GridIndex e) const {
+  if (!a_) return grid_.spacing();
+  double h = a_->max_cell_size();
+  for (std::int32_t c : a_->edge_cells(e))
+    if (c >= 0) h = std::min(h, a_->cell_size(c));
+  return h;
+}
+
+Vec3 BaseGrid::cell_center(GridIndex c) const {
+  if (!a_) return grid_.cell_center(c);
+  Vec3 p = Vec3::Zero();
+  for (GridIndex n : a_->cell_nodes(c)) p += a_->node_position(n);
+  return p / 8.0;
+}
+
+Vec3 BaseGrid::edge_midpoint(GridIndex e) const {
+  if (!a_) return grid_.edge_midpoint(e);
+  const auto en = a_->edge_nodes(e);
+  return 0.5 * (a_->node_position(en[0]) + a_->node_position(en[1]));
+}
+
+Vec3 BaseGrid::face_center(GridIndex f) const {
+  if (!a_) return grid_.face_center(f);
+  Vec3 p = Vec3::Zero();
+  for (GridIndex n : a_->face_nodes(f)) p += a_->node_position(n);
+  return p / 4.0;
+}
 
 Vec3 BaseGrid::edge_direction(GridIndex e, GridIndex n) const {
   const auto en = edge_nodes(e);
+  if (a_) return (a_->node_position(en[0] == n ? en[1] : en[0]) - a_->node_position(n)).normalized();
   Vec3 d = Vec3::Zero();
   d[Grid::axis_of(e)] = en[0] == n ? 1.0 : -1.0;
   return d;
 }
 
 Vec3 BaseGrid::face_normal(GridIndex f) const {
+  if (a_) {
+    const auto fn = a_->face_nodes(f);
+    const Vec3 d02 = a_->node_position(fn[2]) - a_->node_position(fn[0]);
+    const Vec3 d13 = a_->node_position(fn[3]) - a_->node_position(fn[1]);
+    return d02.cross(d13).normalized();
+  }
   Vec3 d = Vec3::Zero();
   d[Grid::axis_of(f)] = 1.0;
   return d;
 }
 
 std::array<GridIndex, 4> BaseGrid::face_edges(GridIndex f) const {
+  if (a_) return a_->face_edges(f);
   const int a = Grid::axis_of(f), b = (a + 1) % 3, c = (a + 2) % 3;
   const GridIndex n0 = Grid::base_node(f);
   Int3 nb = grid_.node_coord(n0), nc = nb;
@@ -38,12 +98,14 @@ std::array<GridIndex, 4> BaseGrid::face_edges(GridIndex f) const {
 }
 
 EdgeRing BaseGrid::edge_cells(GridIndex e) const {
+  if (a_) return widen<EdgeRing>(a_->edge_cells(e));
   EdgeRing out;
   for (GridIndex c : grid_.edge_cells(e)) out.push_back(c);
   return out;
 }
 
 EdgeRing BaseGrid::edge_faces(GridIndex e) const {
+  if (a_) return widen<EdgeRing>(a_->edge_faces(e));
   const int a = Grid::axis_of(e), b = (a + 1) % 3, c = (a + 2) % 3;
   const Int3 base = grid_.node_coord(Grid::base_node(e));
   EdgeRing out;
@@ -63,6 +125,7 @@ EdgeRing BaseGrid::edge_faces(GridIndex e) const {
 }
 
 NodeEdges BaseGrid::node_edges(GridIndex n) const {
+  if (a_) return widen<NodeEdges>(a_->node_edges(n));
   NodeEdges out;
   const Int3 c = grid_.node_coord(n);
   for (int d = 0; d < 6; ++d) {
@@ -73,7 +136,18 @@ NodeEdges BaseGrid::node_edges(GridIndex n) const {
   return out;
 }
 
+int BaseGrid::travel_code(GridIndex e, GridIndex to) const {
+  if (!a_) return 2 * Grid::axis_of(e) + (edge_nodes(e)[1] == to ? 0 : 1);
+  const auto edges = a_->node_edges(to);
+  return static_cast<int>(std::find(edges.begin(), edges.end(), e) - edges.begin());
+}
+
 GridIndex BaseGrid::edge_between(GridIndex a, GridIndex b) const {
+  if (a_) {
+    for (std::int32_t e : a_->node_edges(a))
+      if (other_node(e, a) == b) return e;
+    return kNoGrid;
+  }
   const Int3 ca = grid_.node_coord(a), cb = grid_.node_coord(b);
   for (int ax = 0; ax < 3; ++ax) {
     const auto u = static_cast<std::size_t>(ax);
@@ -86,6 +160,7 @@ GridIndex BaseGrid::edge_between(GridIndex a, GridIndex b) const {
 }
 
 NodeCells BaseGrid::node_cells(GridIndex n) const {
+  if (a_) return widen<NodeCells>(a_->node_cells(n));
   NodeCells out;
   const Int3 c = grid_.node_coord(n);
   for (int o = 0; o < 8; ++o) {
@@ -98,6 +173,30 @@ NodeCells BaseGrid::node_cells(GridIndex n) const {
 }
 
 std::vector<GridIndex> BaseGrid::nodes_around(GridIndex centre, std::int64_t r, bool* whole) const {
+  std::vector<GridIndex> out;
+  if (a_) {
+    // The box of half-width r cells about the node, and the nodes inside it reached through edges
+    // inside it (a breadth-first walk from the centre).
+    const Vec3 c = a_->node_position(centre);
+    const double w = static_cast<double>(r) * node_size(centre) * (1.0 + 1e-9);
+    const Vec3 lo = grid_.node_position(Int3{0, 0, 0});
+    const Vec3 hi = grid_.node_position(Int3{grid_.cells()[0], grid_.cells()[1], grid_.cells()[2]});
+    if (whole) *whole = (c.array() - w <= lo.array()).all() && (c.array() + w >= hi.array()).all();
+    std::unordered_set<GridIndex> seen{centre};
+    std::deque<GridIndex> queue{centre};
+    while (!queue.empty()) {
+      const GridIndex n = queue.front();
+      queue.pop_front();
+      out.push_back(n);
+      for (std::int32_t e : a_->node_edges(n)) {
+        const GridIndex m = other_node(e, n);
+        if ((a_->node_position(m) - c).lpNorm<Eigen::Infinity>() > w || !seen.insert(m).second) continue;
+        queue.push_back(m);
+      }
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
   const Int3 c = grid_.node_coord(centre);
   const auto& cells = grid_.cells();
   std::array<std::int64_t, 3> lo{}, hi{};
@@ -108,7 +207,6 @@ std::vector<GridIndex> BaseGrid::nodes_around(GridIndex centre, std::int64_t r, 
     if (lo[a] > 0 || hi[a] < cells[a]) covers = false;
   }
   if (whole) *whole = covers;
-  std::vector<GridIndex> out;
   out.reserve(static_cast<std::size_t>((hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1)));
   for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
     for (std::int64_t j = lo[1]; j <= hi[1]; ++j)

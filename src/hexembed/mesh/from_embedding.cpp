@@ -1,6 +1,7 @@
 #include "hexembed/mesh/from_embedding.hpp"
 
 #include <algorithm>
+#include <unordered_map>
 #include <utility>
 
 namespace hexembed {
@@ -72,48 +73,28 @@ MeshTopology topology_of(const BRep& brep) {
   return t;
 }
 
-HexMesh mesh_from_embedding(const BRep& brep, const Embedding& embedding, const MeshFromEmbeddingOptions& options) {
+namespace {
+
+/// The corner order of the hexes: a mirroring transform (never produced by make_grid, but a Grid
+/// accepts any matrix) would turn every element inside out; the corners are swapped then.
+const std::array<int, 8>& corner_order(const BaseGrid& grid) {
+  static constexpr std::array<int, 8> kStraight{0, 1, 2, 3, 4, 5, 6, 7}, kFlipped{4, 5, 6, 7, 0, 1, 2, 3};
+  return grid.transform().rotation.determinant() < 0 ? kFlipped : kStraight;
+}
+
+/// Hexes and their nodes on the uniform grid, cell layer by cell layer (two dense per-layer maps,
+/// no grid-sized map). `requests` (sorted grid node ids) are resolved to mesh nodes as the layers
+/// go by (kNone: no hex uses the node).
+void hexes_by_layers(const Embedding& embedding, const std::vector<GridIndex>& requests, HexMesh& mesh,
+                     std::vector<GridIndex>& node_grid, std::vector<Index>& request_node,
+                     const MeshFromEmbeddingOptions& options) {
   const Grid& grid = embedding.grid().uniform();
   const auto& dims = grid.cells();
   const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
   const std::int64_t layer_nodes = (nx + 1) * (ny + 1);
   const std::int64_t layer_cells = nx * ny;
-  // A mirroring transform (never produced by make_grid, but a Grid accepts any matrix) would turn
-  // every element inside out: swap the corner order then.
-  const bool mirrored = grid.transform().rotation.determinant() < 0;
-  static constexpr std::array<int, 8> kStraight{0, 1, 2, 3, 4, 5, 6, 7}, kFlipped{4, 5, 6, 7, 0, 1, 2, 3};
-  const std::array<int, 8>& corner_order = mirrored ? kFlipped : kStraight;  // hex corner q = grid corner order[q]
-
-  HexMesh mesh;
-  mesh.topology = topology_of(brep);
-  std::vector<GridIndex> node_grid;  // per mesh node: its grid node id
-
-  const auto face_entries = embedding.sorted_faces();
-  const auto edge_entries = embedding.sorted_edges();
-  const auto node_entries = embedding.sorted_nodes();
-
-  // Step 1: the grid nodes the sparse owners refer to (sorted), resolved to mesh nodes while the
-  // layers of step 2 go by, so no grid-sized map is ever needed.
-  std::vector<GridIndex> requests;
-  requests.reserve(4 * face_entries.size() + 2 * edge_entries.size() + node_entries.size());
-  for (const auto& [f, s] : face_entries)
-    for (GridIndex n : grid.face_nodes(f)) requests.push_back(n);
-  for (const auto& [e, c] : edge_entries)
-    for (GridIndex n : grid.edge_nodes(e)) requests.push_back(n);
-  for (const auto& [n, v] : node_entries) requests.push_back(n);
-  std::sort(requests.begin(), requests.end());
-  requests.erase(std::unique(requests.begin(), requests.end()), requests.end());
-  std::vector<Index> request_node(requests.size(), kNone);
+  const std::array<int, 8>& order = corner_order(embedding.grid());
   std::size_t next_request = 0;
-
-  // Step 2: hexes in cell-id order, layer by layer of cells. Cell layer k uses node layers k and
-  // k+1; two dense per-layer maps (grid node -> mesh node) number the nodes in order of first use.
-  const auto num_hexes = static_cast<std::size_t>(embedding.count_owned_cells());
-  mesh.hexes.reserve(num_hexes);
-  mesh.hex_volume.reserve(num_hexes);
-  // Nodes: about one per hex for a chunky model (exact count unknown until the end).
-  node_grid.reserve(num_hexes + num_hexes / 8 + 64);
-  mesh.node_owner.reserve(node_grid.capacity());
   std::vector<Index> lower(static_cast<std::size_t>(layer_nodes), kNone), upper(lower);
   std::vector<std::int64_t> lower_touched, upper_touched;
   const auto& owners = embedding.cell_owners();
@@ -132,7 +113,7 @@ HexMesh mesh_from_embedding(const BRep& brep, const Embedding& embedding, const 
       const auto corners = grid.cell_nodes(c);
       std::array<Index, 8> hex{};
       for (int q = 0; q < 8; ++q) {
-        const int corner = corner_order[q];
+        const int corner = order[q];
         const bool top = corner >= 4;
         auto& map = top ? upper : lower;
         auto& touched = top ? upper_touched : lower_touched;
@@ -160,7 +141,84 @@ HexMesh mesh_from_embedding(const BRep& brep, const Embedding& embedding, const 
     if (k % 16 == 15) report_progress(options.progress, "mesh", 0.9 * static_cast<double>(k + 1) / static_cast<double>(nz));
   }
   finish_layer(nz, lower);
+}
 
+/// The same on any grid (an adaptive one): cells in id order, nodes through a hash map.
+void hexes_by_map(const Embedding& embedding, const std::vector<GridIndex>& requests, HexMesh& mesh,
+                  std::vector<GridIndex>& node_grid, std::vector<Index>& request_node,
+                  const MeshFromEmbeddingOptions& options) {
+  const BaseGrid& grid = embedding.grid();
+  const std::array<int, 8>& order = corner_order(grid);
+  std::unordered_map<GridIndex, Index> node_of;
+  node_of.reserve(mesh.hexes.capacity() + mesh.hexes.capacity() / 8 + 64);
+  const auto& owners = embedding.cell_owners();
+  const GridIndex ncell = grid.num_cells();
+  for (GridIndex c = 0; c < ncell; ++c) {
+    const VolumeId v = owners[static_cast<std::size_t>(c)];
+    if (v < 0) continue;
+    const auto corners = grid.cell_nodes(c);
+    std::array<Index, 8> hex{};
+    for (int q = 0; q < 8; ++q) {
+      const GridIndex n = corners[static_cast<std::size_t>(order[q])];
+      auto [it, fresh] = node_of.try_emplace(n, static_cast<Index>(node_grid.size()));
+      if (fresh) {
+        node_grid.push_back(n);
+        mesh.node_owner.push_back({Dim::Volume, v});
+      } else {
+        lower_owner(mesh.node_owner[static_cast<std::size_t>(it->second)], {Dim::Volume, v});
+      }
+      hex[q] = it->second;
+    }
+    mesh.hexes.push_back(hex);
+    mesh.hex_volume.push_back(v);
+    if (c % 65536 == 65535)
+      report_progress(options.progress, "mesh", 0.9 * static_cast<double>(c + 1) / static_cast<double>(ncell));
+  }
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    auto it = node_of.find(requests[i]);
+    if (it != node_of.end()) request_node[i] = it->second;
+  }
+}
+
+}  // namespace
+
+HexMesh mesh_from_embedding(const BRep& brep, const Embedding& embedding, const MeshFromEmbeddingOptions& options) {
+  const BaseGrid& grid = embedding.grid();
+  const bool mirrored = grid.transform().rotation.determinant() < 0;
+
+  HexMesh mesh;
+  mesh.topology = topology_of(brep);
+  std::vector<GridIndex> node_grid;  // per mesh node: its grid node id
+
+  const auto face_entries = embedding.sorted_faces();
+  const auto edge_entries = embedding.sorted_edges();
+  const auto node_entries = embedding.sorted_nodes();
+
+  // Step 1: the grid nodes the sparse owners refer to (sorted), resolved to mesh nodes while the
+  // hexes are numbered, so no grid-sized map is ever needed.
+  std::vector<GridIndex> requests;
+  requests.reserve(4 * face_entries.size() + 2 * edge_entries.size() + node_entries.size());
+  for (const auto& [f, s] : face_entries)
+    for (GridIndex n : grid.face_nodes(f)) requests.push_back(n);
+  for (const auto& [e, c] : edge_entries)
+    for (GridIndex n : grid.edge_nodes(e)) requests.push_back(n);
+  for (const auto& [n, v] : node_entries) requests.push_back(n);
+  std::sort(requests.begin(), requests.end());
+  requests.erase(std::unique(requests.begin(), requests.end()), requests.end());
+  std::vector<Index> request_node(requests.size(), kNone);
+
+  // Step 2: hexes in cell-id order, their corner nodes numbered in order of first use.
+  const auto num_hexes = static_cast<std::size_t>(embedding.count_owned_cells());
+  mesh.hexes.reserve(num_hexes);
+  mesh.hex_volume.reserve(num_hexes);
+  // Nodes: about one per hex for a chunky model (exact count unknown until the end).
+  node_grid.reserve(num_hexes + num_hexes / 8 + 64);
+  mesh.node_owner.reserve(node_grid.capacity());
+  if (grid.adaptive())
+    hexes_by_map(embedding, requests, mesh, node_grid, request_node, options);
+  else
+    hexes_by_layers(embedding, requests, mesh, node_grid, request_node, options);
+  const auto& owners = embedding.cell_owners();
   // Mesh node of a requested grid node; grid nodes no hex uses (an owned face or edge away from the
   // owned cells: the verifier reports it) are appended in order of first use.
   auto mesh_node = [&](GridIndex n) -> Index {
@@ -183,10 +241,10 @@ HexMesh mesh_from_embedding(const BRep& brep, const Embedding& embedding, const 
   mesh.quads.reserve(face_entries.size());
   mesh.quad_surface.reserve(face_entries.size());
   for (const auto& [f, s] : face_entries) {
-    const auto gn = grid.face_nodes(f);  // counter-clockwise about +axis
+    const auto gn = grid.face_nodes(f);  // the face's normal: towards face_cells[1]
     std::array<Index, 4> q{};
     for (int i = 0; i < 4; ++i) q[i] = mesh_node(gn[i]);
-    // The face's normal is +axis when the inner volume is on the -axis side.
+    // The quad keeps the face's orientation when the inner volume is on the face_cells[0] side.
     const auto cells = grid.face_cells(f);
     const VolumeId below = cell_volume(cells[0]), above = cell_volume(cells[1]);
     VolumeId inner = kNone, outer = kNone;
@@ -206,7 +264,7 @@ HexMesh mesh_from_embedding(const BRep& brep, const Embedding& embedding, const 
   }
   report_progress(options.progress, "mesh", 0.93);
 
-  // Step 4: lines for owned edges (from the base node along +axis).
+  // Step 4: lines for owned edges (in the edge's node order).
   mesh.lines.reserve(edge_entries.size());
   mesh.line_curve.reserve(edge_entries.size());
   for (const auto& [e, c] : edge_entries) {

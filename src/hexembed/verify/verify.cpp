@@ -11,6 +11,7 @@
 #include <fmt/ranges.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <span>
 
 #include <algorithm>
 #include <cmath>
@@ -83,6 +84,7 @@ std::int64_t round_key(double v) {
 /// What the mesh checks learn that the B-Rep checks use.
 struct MeshFacts {
   double h = 1.0;                                  ///< median hex edge (0-1) length, model units
+  std::vector<double> node_h;                      ///< per node: its longest hex edge (0 unused)
   std::vector<Index> point_node;                   ///< per vertex: its node or kNone
   std::vector<bool> curve_present;                 ///< per curve: has lines or owned nodes
   std::vector<std::vector<std::uint64_t>> curve_edges;  ///< per curve: sorted unique edge keys
@@ -209,6 +211,19 @@ class MeshChecker {
     if (!(h > 0) || !std::isfinite(h)) h = 1.0;  // a degenerate mesh: keep the figures finite
     facts_.h = h;
     rep_.figures["median_edge"] = h;
+    // The local cell size at each node: its longest hex edge (on a locally refined mesh the median
+    // is the size of the most numerous, finest cells, not of those at a given entity).
+    static constexpr std::array<std::array<int, 2>, 12> kEdges = {
+        {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6}, {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}}};
+    facts_.node_h.assign(m_.nodes.size(), 0.0);
+    for (const auto& hx : m_.hexes)
+      for (const auto& [a, b] : kEdges) {
+        const double l = (node(hx[static_cast<std::size_t>(a)]) - node(hx[static_cast<std::size_t>(b)])).norm();
+        for (Index n : {hx[static_cast<std::size_t>(a)], hx[static_cast<std::size_t>(b)]}) {
+          double& x = facts_.node_h[static_cast<std::size_t>(n)];
+          x = std::max(x, l);
+        }
+      }
 
     std::vector<std::array<std::int64_t, 3>> rounded;
     for (std::size_t n = 0; n < m_.nodes.size(); ++n) {
@@ -711,6 +726,17 @@ class BRepChecker {
 
   [[nodiscard]] const Vec3& node(Index n) const { return m_.nodes[static_cast<std::size_t>(n)]; }
 
+  /// The cell size the tolerances of an entity with these nodes scale with: matching by geometry,
+  /// the median hex edge (as hexcheck); hexembed's own meshes, the mean local size of its nodes (on
+  /// a locally refined mesh an entity is judged by the cells it lies in).
+  [[nodiscard]] double scale_of(std::span<const Index> nodes) const {
+    if (opt_.match_by_geometry || nodes.empty()) return f_.h;
+    double sum = 0.0;
+    for (Index n : nodes) sum += f_.node_h[static_cast<std::size_t>(n)];
+    const double s = sum / static_cast<double>(nodes.size());
+    return s > 0 ? s : f_.h;
+  }
+
   // Step 1: per B-Rep surface its bounding curves (with repeats: a seam bounds its surface twice);
   // seam and degenerate curves are optional; feature vertices end a feature curve.
   void classify_brep_curves() {
@@ -882,14 +908,17 @@ class BRepChecker {
     for (Index v : targets) {
       const Vec3& p = b_.vertex_point(v);
       double d = std::numeric_limits<double>::infinity();
+      double tol = tol_;
       if (opt_.match_by_geometry) {
         for (Index n : f_.point_node) {
           if (n != kNone) d = std::min(d, (node(n) - p).norm());
         }
       } else if (v < static_cast<Index>(f_.point_node.size()) && f_.point_node[static_cast<std::size_t>(v)] != kNone) {
-        d = (node(f_.point_node[static_cast<std::size_t>(v)]) - p).norm();
+        const Index n = f_.point_node[static_cast<std::size_t>(v)];
+        d = (node(n) - p).norm();
+        tol = opt_.tolerance_cells * scale_of(std::span<const Index>(&n, 1));
       }
-      found += d <= 1.5 * tol_ ? 1 : 0;
+      found += d <= 1.5 * tol ? 1 : 0;
       worst = std::max(worst, d);
     }
     if (found != targets.size()) {
@@ -952,8 +981,9 @@ class BRepChecker {
         }
         worst = std::max(worst, d[far]);
         const double mean = sum / static_cast<double>(d.size());
-        if (mean > tol_)
-          rep_.far_entities.push_back({dim == 1 ? Dim::Curve : Dim::Surface, ct, mean / f_.h, node(nodes[far])});
+        const double scale = scale_of(nodes);
+        if (mean > opt_.tolerance_cells * scale)
+          rep_.far_entities.push_back({dim == 1 ? Dim::Curve : Dim::Surface, ct, mean / scale, node(nodes[far])});
       }
       return worst;
     };
@@ -977,12 +1007,13 @@ class BRepChecker {
   /// smooth entity, not its facets: an end's tangent (a rim's tangent plane) is its first chord
   /// (facet) turned on by half the turn to the next one.
   void measure_overhangs(int dim, const std::map<Index, Index>& m2c, const std::map<Index, std::vector<Index>>& items) {
-    const double off = 1e-3 * f_.h;  // how far past the bound counts
     auto pt = [&](Index p) -> const Vec3& { return b_.points[static_cast<std::size_t>(p)]; };
     for (const auto& [mt, matched] : m2c) {
       const Index ct = matched;  // a plain variable: lambdas below capture it
       const std::vector<Index>& nodes = items.at(mt);
       if (nodes.empty()) continue;
+      const double scale = scale_of(nodes);
+      const double off = 1e-3 * scale;  // how far past the bound counts
       std::vector<char> over(nodes.size(), 0);
       std::vector<double> d(nodes.size(), 0.0), far_side(nodes.size(), 0.0);
       if (dim == 1) {
@@ -1007,7 +1038,7 @@ class BRepChecker {
                               const Vec3& x = node(nodes[i]);
                               d[i] = q_.closest_on_curve(ct, x).distance;
                               for (const End& e : ends)
-                                if ((x - e.at).norm() < 2 * f_.h && (x - e.at).dot(e.tangent) < -off) {
+                                if ((x - e.at).norm() < 2 * scale && (x - e.at).dot(e.tangent) < -off) {
                                   over[i] = 1;
                                   far_side[i] = (x - e.other).norm();
                                 }
@@ -1058,8 +1089,8 @@ class BRepChecker {
         if (over[i] && first == nodes.size()) first = i;
       }
       const double mean = sum / static_cast<double>(nodes.size());
-      if (first < nodes.size() && mean > tol_)
-        rep_.overhangs.push_back({dim == 1 ? Dim::Curve : Dim::Surface, ct, mean / f_.h, node(nodes[first])});
+      if (first < nodes.size() && mean > opt_.tolerance_cells * scale)
+        rep_.overhangs.push_back({dim == 1 ? Dim::Curve : Dim::Surface, ct, mean / scale, node(nodes[first])});
     }
   }
 
@@ -1069,9 +1100,13 @@ class BRepChecker {
     std::string first_curve;
     for (const auto& [c, cc] : c2c_) {
       double lm = 0.0;
-      for (std::uint64_t e : f_.curve_edges[static_cast<std::size_t>(c)]) lm += (node(edge_key_lo(e)) - node(edge_key_hi(e))).norm();
+      std::vector<Index> ends;
+      for (std::uint64_t e : f_.curve_edges[static_cast<std::size_t>(c)]) {
+        lm += (node(edge_key_lo(e)) - node(edge_key_hi(e))).norm();
+        ends.push_back(edge_key_lo(e));
+      }
       const double lc = curve_length_[static_cast<std::size_t>(cc)];
-      if (lm < 0.9 * lc - 2 * f_.h) {
+      if (lm < 0.9 * lc - 2 * scale_of(ends)) {
         if (short_curves++ == 0) first_curve = fmt::format("curve {} {:.3g} vs {:.3g}", c, lm, lc);
       }
     }
@@ -1095,7 +1130,7 @@ class BRepChecker {
       for (Index c : bounding_[static_cast<std::size_t>(cs)]) {
         if (!optional_[static_cast<std::size_t>(c)]) perimeter += curve_length_[static_cast<std::size_t>(c)];
       }
-      if (am < 0.9 * ac - 0.5 * perimeter * f_.h) {
+      if (am < 0.9 * ac - 0.5 * perimeter * scale_of(f_.surface_nodes[static_cast<std::size_t>(s)])) {
         if (small++ == 0) first_surface = fmt::format("surface {} area {:.3g} vs {:.3g}", s, am, ac);
       }
     }

@@ -1,0 +1,49 @@
+#include "hexembed/embed/enrich.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hexembed {
+
+std::vector<RefineRequest> requests_from_failures(const EmbedReport& report, const BaseGrid& grid, double min_size,
+                                                  double refine_factor, double reach_cells) {
+  std::vector<RefineRequest> out;
+  for (const EntityDiagnostic& d : report.failures) {
+    const Vec3 p = grid.transform().to_grid(d.where);
+    if (!p.allFinite()) continue;
+    const double h = grid.cell_size(grid.containing_cell(p));
+    if (h <= min_size * (1.0 + 1e-9)) continue;  // as fine as allowed already
+    const double want = std::max(min_size, h / refine_factor);
+    const Vec3 reach = Vec3::Constant(reach_cells * h);
+    out.push_back({p - reach, p + reach, want});
+  }
+  return out;
+}
+
+EnrichedEmbedding embed_enriched(const BRepQuery& query, const Grid& base, std::vector<RefineRequest> requests,
+                                 const EnrichOptions& options) {
+  EnrichedEmbedding out;
+  const AdaptiveGridOptions grid_options = with_progress(options.grid, options.progress);
+  const FeatureOptions features = with_progress(options.features, options.progress);
+  const double min_size = base.spacing() / std::pow(3.0, grid_options.max_level);
+  for (int round = 0;; ++round) {
+    // Step 1: the grid of this round and the embedding on it (from scratch: a finer grid changes
+    // every stage's choices near the refined places).
+    out.grid = std::make_shared<const AdaptiveGrid>(AdaptiveGrid::build(base, requests, grid_options));
+    const BaseGrid grid(out.grid);
+    out.embedding = Embedding(grid);
+    out.report = embed_features(query, out.embedding, features);
+    out.requests = requests;
+    out.rounds = round + 1;
+    out.failures_per_round.push_back(out.report.failures.size());
+    if (out.report.ok() || round >= options.max_rounds) break;
+    // Step 2: refine around every failure that can still be refined; none left: stop.
+    const std::vector<RefineRequest> more =
+        requests_from_failures(out.report, grid, min_size, options.refine_factor, options.reach_cells);
+    if (more.empty()) break;
+    requests.insert(requests.end(), more.begin(), more.end());
+  }
+  return out;
+}
+
+}  // namespace hexembed
