@@ -133,6 +133,7 @@ struct Box3 {
   }
   [[nodiscard]] bool empty() const { return (hi.array() < lo.array()).any(); }
   [[nodiscard]] Vec3 size() const { return empty() ? Vec3::Zero() : Vec3(hi - lo); }
+  friend bool operator==(const Box3&, const Box3&) = default;
 };
 
 /// Bounding box of every point used by a triangle, curve or vertex.

@@ -36,6 +36,22 @@ double curve_turning(const BRep& brep, const Curve& curve) {
   return segs > 1 ? turn * static_cast<double>(segs) / static_cast<double>(segs - 1) : 0.0;
 }
 
+double widest_normal_cosine(const std::vector<Vec3>& normals) {
+  // Two farthest-point passes: from the first normal to the one facing most away from it, and
+  // from that one to the one facing most away from it (exact for a cylindrical patch).
+  auto farthest_from = [&](const Vec3& n) {
+    std::size_t best = 0;
+    double lowest = 2.0;
+    for (std::size_t k = 0; k < normals.size(); ++k)
+      if (!normals[k].isZero() && normals[k].dot(n) < lowest) lowest = normals[k].dot(n), best = k;
+    return best;
+  };
+  const auto first = std::find_if(normals.begin(), normals.end(), [](const Vec3& n) { return !n.isZero(); });
+  if (first == normals.end()) return 1.0;
+  const std::size_t wa = farthest_from(*first), wb = farthest_from(normals[wa]);
+  return normals[wa].dot(normals[wb]);
+}
+
 SurfaceFacets surface_facets(const BRep& brep, SurfaceId s) {
   const auto& tris = brep.surfaces[static_cast<std::size_t>(s)].triangles;
   auto pt = [&](Index p) -> const Vec3& { return brep.points[static_cast<std::size_t>(p)]; };
@@ -48,20 +64,9 @@ SurfaceFacets surface_facets(const BRep& brep, SurfaceId s) {
     if (n.norm() > 0) f.normals[k] = n.normalized();
     f.centroids[k] = (a + b + c) / 3.0;
   }
-  // The widest pair of normals, by two farthest-point passes (exact for a cylindrical patch). A
-  // surface whose normals span less than a quarter turn cannot face itself by half a turn: the
+  // A surface whose normals span less than a quarter turn cannot face itself by half a turn: the
   // rest (neighbours, facet turn) is left empty.
-  auto farthest_from = [&](const Vec3& n) {
-    std::size_t best = 0;
-    double lowest = 2.0;
-    for (std::size_t k = 0; k < f.normals.size(); ++k)
-      if (!f.normals[k].isZero() && f.normals[k].dot(n) < lowest) lowest = f.normals[k].dot(n), best = k;
-    return best;
-  };
-  const auto first = std::find_if(f.normals.begin(), f.normals.end(), [](const Vec3& n) { return !n.isZero(); });
-  if (first == f.normals.end()) return f;
-  const std::size_t wa = farthest_from(*first), wb = farthest_from(f.normals[wa]);
-  const double widest = f.normals[wa].dot(f.normals[wb]);
+  const double widest = widest_normal_cosine(f.normals);
   if (widest > 0.0) return f;
   for (std::size_t k = 0; k < tris.size(); ++k)
     for (Index p : tris[k]) f.at_point[p].push_back(k);

@@ -28,6 +28,12 @@ bool curve_is_straight(const BRep& brep, const Curve& curve);
 /// 0 for a straight curve or one of a single segment.
 double curve_turning(const BRep& brep, const Curve& curve);
 
+/// The cosine of the angle between the two unit normals of `normals` that face each other most,
+/// by two farthest-point passes (exact for the facets of a cylinder or cone patch; elsewhere a
+/// pair at least as close as the widest one). Zero vectors (degenerate facets) are ignored; 1 when
+/// none is left. O(n).
+double widest_normal_cosine(const std::vector<Vec3>& normals);
+
 /// A surface's facets as the half-turn tests need them.
 struct SurfaceFacets {
   std::vector<Vec3> normals;                           ///< per triangle, unit (zero for a degenerate triangle)

@@ -1,6 +1,7 @@
 #include "hexembed/brep/measure.hpp"
 
 #include "hexembed/brep/finalize.hpp"
+#include "hexembed/brep/probes.hpp"
 #include "hexembed/brep/query.hpp"
 
 #include <tbb/parallel_for.h>
@@ -16,88 +17,26 @@ namespace hexembed {
 
 namespace {
 
-/// The point at half the arc length of a curve.
-Vec3 curve_midpoint(const BRep& brep, CurveId c, double length) {
-  const auto& p = brep.curves[c].points;
-  double run = 0.0;
-  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
-    const Vec3 &a = brep.points[p[i]], &b = brep.points[p[i + 1]];
-    const double seg = (b - a).norm();
-    if (run + seg >= 0.5 * length && seg > 0.0) return a + (0.5 * length - run) / seg * (b - a);
-    run += seg;
-  }
-  return brep.points[p.front()];
-}
-
-/// Per surface, the sorted surfaces sharing a curve with it (its curve neighbourhood).
-std::vector<std::vector<SurfaceId>> surface_neighbours(const BRep& brep) {
-  std::vector<std::vector<SurfaceId>> nb(brep.surfaces.size());
-  for (const Curve& c : brep.curves) {
-    for (SurfaceId s : c.surfaces) {
-      for (SurfaceId t : c.surfaces) {
-        if (s != t) nb[s].push_back(t);
-      }
-    }
-  }
-  for (auto& v : nb) {
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end()), v.end());
-  }
-  return nb;
-}
-
-/// Thin walls and narrow gaps: from each triangle centroid, a ray into each volume side (thin
-/// wall: -n into `inner`, +n into `outer`) and into the outside (narrow gap: +n when `outer` is
-/// kNone). The first crossing beyond the triangle counts if it lies on a surface that is not the
-/// source's curve neighbour (a neighbour is reached across a corner, not across the material).
+/// Thin walls and narrow gaps (`FeatureRays`): per surface, the shortest of its rays.
 std::vector<FeatureSize> ray_features(const BRep& brep, const BRepQuery& query, double diag) {
-  const auto nb = surface_neighbours(brep);
-  const double t_min = 1e-9 * diag;
+  const FeatureRays rays(brep, query, diag);
   FeatureSize none;
   none.size = std::numeric_limits<double>::infinity();
-  // Triangles are numbered globally (surface by surface) and cut into fixed chunks; each chunk
-  // keeps its best candidate and the chunks are reduced in order.
-  std::vector<std::size_t> offset(brep.surfaces.size() + 1, 0);
-  for (std::size_t s = 0; s < brep.surfaces.size(); ++s) offset[s + 1] = offset[s] + brep.surfaces[s].triangles.size();
-  constexpr std::size_t kChunk = 4096;
-  const std::size_t chunks = (offset.back() + kChunk - 1) / kChunk;
-  // Per chunk, the best candidate of each surface it touches (a chunk spans few surfaces).
-  std::vector<std::map<SurfaceId, FeatureSize>> per_chunk(chunks);
-  tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t ci) {
+  // Per chunk, the best candidate of each surface it touches (a chunk spans few surfaces); the
+  // chunks are reduced in order.
+  std::vector<std::map<SurfaceId, FeatureSize>> per_chunk(rays.chunks());
+  tbb::parallel_for(std::size_t{0}, rays.chunks(), [&](std::size_t ci) {
     std::map<SurfaceId, FeatureSize> local;
-    const std::size_t end = std::min(offset.back(), (ci + 1) * kChunk);
-    std::size_t si =
-        static_cast<std::size_t>(std::upper_bound(offset.begin(), offset.end(), ci * kChunk) - offset.begin()) - 1;
-    for (std::size_t g = ci * kChunk; g < end; ++g) {
-      while (g >= offset[si + 1]) ++si;
-      const auto s = static_cast<SurfaceId>(si);
-      const Surface& surf = brep.surfaces[si];
-      const Triangle& tri = surf.triangles[g - offset[si]];
-      const Vec3 &a = brep.points[tri[0]], &b = brep.points[tri[1]], &c = brep.points[tri[2]];
-      Vec3 n = (b - a).cross(c - a);
-      const double len = n.norm();
-      if (!(len > 0.0)) continue;
-      n /= len;
-      const Vec3 centroid = (a + b + c) / 3.0;
-      for (int side = 0; side < 2; ++side) {
-        // side 0: -n enters `inner`; side 1: +n enters `outer` (or the outside: a gap).
-        const double sign = side == 0 ? -1.0 : 1.0;
-        const VolumeId entered = side == 0 ? surf.inner : surf.outer;
-        if (side == 0 && surf.inner == kNone) continue;
-        RayHit hit;
-        if (!query.first_hit(centroid, sign * n, t_min, hit)) continue;
-        const auto& neighbours = nb[si];
-        if (hit.surface != s && std::binary_search(neighbours.begin(), neighbours.end(), hit.surface)) continue;
-        FeatureSize f;
-        f.size = hit.t;  // n is unit
-        f.where = centroid + (0.5 * hit.t * sign) * n;
-        f.a = {Dim::Surface, s};
-        f.b = {Dim::Surface, hit.surface};
-        f.kind = entered == kNone ? "narrow gap" : "thin wall";
-        auto [it, fresh] = local.try_emplace(s, f);
-        if (!fresh && smaller_feature(f, it->second)) it->second = f;
-      }
-    }
+    rays.shoot(ci, [&](const FeatureRay& r) {
+      FeatureSize f;
+      f.size = r.length;
+      f.where = r.midpoint();
+      f.a = {Dim::Surface, r.from};
+      f.b = {Dim::Surface, r.hit};
+      f.kind = r.gap ? "narrow gap" : "thin wall";
+      auto [it, fresh] = local.try_emplace(r.from, f);
+      if (!fresh && smaller_feature(f, it->second)) it->second = f;
+    });
     per_chunk[ci] = std::move(local);
   });
   std::vector<FeatureSize> best(brep.surfaces.size(), none);
@@ -181,28 +120,14 @@ BRepStats measure_brep(const BRep& brep, const BRepQuery& query) {
     if (std::isfinite(f.size)) st.features.push_back(f);
     if (smaller_feature(f, best)) best = f;
   }
-  // Narrow surfaces: the width w of the rectangle with the surface's area A and perimeter P
-  // (A = wL, P = 2(w + L)): exact for rectangles and strips, a quarter of the perimeter for round
-  // shapes (no real solution). A surface without boundary has no width.
+  // Narrow surfaces: the width of the rectangle with the surface's area and perimeter
+  // (`rectangle_width`). A surface without boundary has no width.
   for (SurfaceId s = 0; s < brep.num_surfaces(); ++s) {
-    const auto& tris = brep.surfaces[static_cast<std::size_t>(s)].triangles;
-    std::map<std::pair<Index, Index>, int> uses;
-    for (const Triangle& t : tris)
-      for (int k = 0; k < 3; ++k) ++uses[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
-    double perimeter = 0.0;
-    Index rim_point = kNone;
-    for (const auto& [e, n] : uses) {
-      if (n != 1) continue;
-      perimeter +=
-          (brep.points[static_cast<std::size_t>(e.first)] - brep.points[static_cast<std::size_t>(e.second)]).norm();
-      rim_point = e.first;
-    }
-    if (!(perimeter > 0)) continue;
+    const SurfaceAdjacency adj = surface_adjacency(brep, s);
+    if (!(adj.perimeter > 0)) continue;
     FeatureSize f;
-    const double half = 0.5 * perimeter, area = surface_area(brep, s);
-    const double disc = half * half - 4.0 * area;
-    f.size = disc > 0 ? 0.5 * (half - std::sqrt(disc)) : 0.25 * perimeter;
-    f.where = brep.points[static_cast<std::size_t>(rim_point)];
+    f.size = rectangle_width(surface_area(brep, s), adj.perimeter);
+    f.where = brep.points[static_cast<std::size_t>(edge_key_lo(adj.rim.back().first))];
     f.a = {Dim::Surface, s};
     f.kind = "narrow surface";
     per_surface[static_cast<std::size_t>(s)] = f;

@@ -16,7 +16,8 @@ struct FeatureSize {
   double size = 0.0;  ///< model units
   Vec3 where = Vec3::Zero();
   EntityRef a, b;    ///< the entities involved (e.g. the two surfaces across a thin wall)
-  std::string kind;  ///< "short curve", "thin wall", "narrow gap", "small surface"
+  std::string kind;  ///< "short curve", "narrow surface", "thin wall", "narrow gap" (size fields: size_kinds())
+  friend bool operator==(const FeatureSize&, const FeatureSize&) = default;
 };
 
 /// Summary figures of a B-Rep.

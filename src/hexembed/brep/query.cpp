@@ -166,6 +166,7 @@ struct BRepQuery::Impl {
     const Impl* impl = nullptr;
     Vec3 p;
     CurveId fixed = kNone;
+    const std::vector<CurveId>* skip = nullptr;  ///< sorted curves not to take (closest_on_other_curve)
     CurvePoint best;
   };
 
@@ -338,6 +339,7 @@ struct BRepQuery::Impl {
     auto* q = static_cast<CurveQueryData*>(args->userPtr);
     const Impl& im = *q->impl;
     const auto [c, seg] = im.segment_of(q->fixed, args->primID);
+    if (q->skip && std::binary_search(q->skip->begin(), q->skip->end(), c)) return false;
     return im.consider_segment(*q, c, seg) && im.shrink(args->query, q->best.distance);
   }
 
@@ -463,11 +465,13 @@ struct BRepQuery::Impl {
     return q.best;
   }
 
-  CurvePoint closest_curve(RTCScene scene, CurveId fixed, const Vec3& p) const {
+  CurvePoint closest_curve(RTCScene scene, CurveId fixed, const Vec3& p,
+                           const std::vector<CurveId>* skip = nullptr) const {
     CurveQueryData q;
     q.impl = this;
     q.p = p;
     q.fixed = fixed;
+    q.skip = skip;
     q.best.distance = kInf;
     if (!p.allFinite()) return q.best;
     if (scene == nullptr) {  // a small curve: every segment, exactly
@@ -673,6 +677,10 @@ CurvePoint BRepQuery::closest_on_curve(CurveId c, const Vec3& p) const {
 
 CurvePoint BRepQuery::closest_on_any_curve(const Vec3& p) const {
   return impl_->closest_curve(impl_->all_curves, kNone, p);
+}
+
+CurvePoint BRepQuery::closest_on_other_curve(const Vec3& p, const std::vector<CurveId>& skip) const {
+  return impl_->closest_curve(impl_->all_curves, kNone, p, &skip);
 }
 
 void BRepQuery::ray_hits(const Vec3& origin, const Vec3& dir, std::vector<RayHit>& hits) const {

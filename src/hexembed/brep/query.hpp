@@ -63,6 +63,11 @@ class BRepQuery {
   [[nodiscard]] CurvePoint closest_on_curve(CurveId c, const Vec3& p) const;
   /// Closest point on any curve to `p` (curve = kNone when the model has no curves).
   [[nodiscard]] CurvePoint closest_on_any_curve(const Vec3& p) const;
+  /// Closest point to `p` on any curve not in `skip` (sorted ascending ids; e.g. a vertex's own
+  /// curves, `Vertex::curves`); ties as `closest_on_any_curve`; curve = kNone and distance = +inf
+  /// when every curve is skipped. One walk of the global BVH: skipped segments are visited but not
+  /// taken, so the cost grows with the skipped segments near `p`.
+  [[nodiscard]] CurvePoint closest_on_other_curve(const Vec3& p, const std::vector<CurveId>& skip) const;
 
   /// Every crossing of the infinite-forward ray origin + t*dir, t > 0, with any surface, sorted by t
   /// (ties by surface, then triangle). `hits` is cleared first. Intersections are computed in double

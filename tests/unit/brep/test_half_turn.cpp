@@ -3,6 +3,8 @@
 
 #include "hexembed/brep/half_turn.hpp"
 
+#include "polylines.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,23 +12,6 @@
 
 namespace hexembed {
 namespace {
-
-/// A B-Rep holding only points, one polyline curve through them (points 0..n-1) and nothing else.
-BRep polyline(const std::vector<Vec3>& pts) {
-  BRep b;
-  b.points = pts;
-  Curve c;
-  for (Index i = 0; i < static_cast<Index>(pts.size()); ++i) c.points.push_back(i);
-  b.curves.push_back(c);
-  return b;
-}
-
-/// An arc of radius r in the plane z = 0 from angle 0 to `span`, in n segments.
-std::vector<Vec3> arc(double r, double span, int n) {
-  std::vector<Vec3> p;
-  for (int i = 0; i <= n; ++i) p.emplace_back(r * std::cos(span * i / n), r * std::sin(span * i / n), 0.0);
-  return p;
-}
 
 /// A cylinder patch (axis z, radius r, height 1) over angles [a0, a0 + span] in n facets, each a quad
 /// split in two triangles; surface 0 of the B-Rep. Points 2i (z = 0) and 2i + 1 (z = 1) at angle i.
@@ -52,12 +37,12 @@ TEST(HalfTurn, CurveTurningOfInscribedArcs) {
   // n/(n-1) scaling gives back the arc's own angle; a straight polyline turns by nothing.
   for (const int n : {2, 6, 12, 40})
     for (const double span : {0.5 * M_PI, M_PI, 1.5 * M_PI}) {
-      const BRep b = polyline(arc(2.0, span, n));
+      const BRep b = test::polyline_brep({test::arc_points(2.0, span, n)});
       EXPECT_NEAR(curve_turning(b, b.curves[0]), span, 1e-12) << n << " segments, span " << span;
     }
-  const BRep line = polyline({Vec3(0, 0, 0), Vec3(1, 1, 0), Vec3(3, 3, 0)});
+  const BRep line = test::polyline_brep({{Vec3(0, 0, 0), Vec3(1, 1, 0), Vec3(3, 3, 0)}});
   EXPECT_NEAR(curve_turning(line, line.curves[0]), 0.0, 1e-6);  // acos near 1 is good to 1e-8
-  const BRep one = polyline({Vec3(0, 0, 0), Vec3(1, 0, 0)});
+  const BRep one = test::polyline_brep({{Vec3(0, 0, 0), Vec3(1, 0, 0)}});
   EXPECT_EQ(curve_turning(one, one.curves[0]), 0.0);
 }
 

@@ -8,10 +8,12 @@
 #include <tbb/parallel_for.h>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <numbers>
+#include <numeric>
 #include <random>
 
 namespace hexembed {
@@ -183,6 +185,42 @@ TEST(BRepQuery, ClosestPointsMatchBruteForce) {
       EXPECT_NEAR((cc.tangent - (e - a).normalized()).norm(), 0.0, 1e-12);
     }
   }
+}
+
+TEST(BRepQuery, ClosestOnOtherCurveSkipsTheGivenCurves) {
+  // Against brute force over the curves not skipped: each vertex's own curves, and a random set.
+  const BRep b = box_brep(Vec3(0, 0, 0), Vec3(1, 2, 3), 50);  // curves of 50 segments: their own BVHs
+  const BRepQuery q(b);
+  auto brute = [&](const Vec3& p, const std::vector<CurveId>& skip) {
+    double best = std::numeric_limits<double>::infinity();
+    for (CurveId c = 0; c < b.num_curves(); ++c)
+      if (!std::binary_search(skip.begin(), skip.end(), c)) best = std::min(best, brute_curve_distance(b, c, p));
+    return best;
+  };
+  for (VertexId v = 0; v < b.num_vertices(); ++v) {
+    const std::vector<CurveId>& own = b.vertices[v].curves;
+    const CurvePoint cp = q.closest_on_other_curve(b.vertex_point(v), own);
+    ASSERT_NE(cp.curve, kNone);
+    EXPECT_FALSE(std::binary_search(own.begin(), own.end(), cp.curve));
+    EXPECT_NEAR(cp.distance, brute(b.vertex_point(v), own), 1e-12);
+    EXPECT_NEAR(cp.distance, 1.0, 1e-12);  // the nearest edge not at the corner: across the 1 x 2 face
+  }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 4.0);
+  for (int i = 0; i < 50; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    std::vector<CurveId> skip;
+    for (CurveId c = 0; c < b.num_curves(); ++c)
+      if ((c * 7 + i) % 3 != 0) skip.push_back(c);
+    const CurvePoint cp = q.closest_on_other_curve(p, skip);
+    EXPECT_NEAR(cp.distance, brute(p, skip), 1e-12);
+    EXPECT_NEAR(q.closest_on_other_curve(p, {}).distance, q.closest_on_any_curve(p).distance, 0.0);
+  }
+  std::vector<CurveId> all(static_cast<std::size_t>(b.num_curves()));
+  std::iota(all.begin(), all.end(), 0);
+  const CurvePoint none = q.closest_on_other_curve(Vec3::Zero(), all);
+  EXPECT_EQ(none.curve, kNone);
+  EXPECT_TRUE(std::isinf(none.distance));
 }
 
 TEST(BRepQuery, LargeEntitiesMatchBruteForce) {
