@@ -150,9 +150,16 @@ void print_warnings(const MeshResult& r, const CommonOptions& common) {
 int print_success(const MeshResult& r, const MeshCommand& cmd, const CommonOptions& common) {
   const Grid& grid = r.grid;
   const MeshQuality& q = r.quality;
-  say(common, fmt::format("hexembed: {} hexes, {} nodes on a {}x{}x{} grid (cell {:.4g}) -> {}", r.mesh.num_hexes(),
-                          r.mesh.num_nodes(), grid.cells()[0], grid.cells()[1], grid.cells()[2], grid.spacing(),
-                          fmt::join(cmd.outputs, ", ")));
+  if (r.adaptive)
+    say(common, fmt::format("hexembed: {} hexes, {} nodes on an adaptive grid of cells {:.4g} to {:.4g} ({} levels of "
+                            "refinement over a {}x{}x{} grid, {} embedding round{}) -> {}",
+                            r.mesh.num_hexes(), r.mesh.num_nodes(), grid.spacing(), r.adaptive->min_cell_size(),
+                            r.adaptive->deepest_level(), grid.cells()[0], grid.cells()[1], grid.cells()[2],
+                            r.refinement_rounds, r.refinement_rounds == 1 ? "" : "s", fmt::join(cmd.outputs, ", ")));
+  else
+    say(common, fmt::format("hexembed: {} hexes, {} nodes on a {}x{}x{} grid (cell {:.4g}) -> {}", r.mesh.num_hexes(),
+                            r.mesh.num_nodes(), grid.cells()[0], grid.cells()[1], grid.cells()[2], grid.spacing(),
+                            fmt::join(cmd.outputs, ", ")));
   if (r.completion) print_completion(r, cmd, common);
   print_warnings(r, common);
   say(common,

@@ -107,6 +107,16 @@ int main(int argc, char** argv) {
   m->add_option("--cell-budget", mesh.options.cell_budget, "Most cells the automatic resolution may choose")
       ->check(CLI::Range(std::int64_t{1000}, std::int64_t{2'000'000'000}))
       ->capture_default_str();
+  m->add_option("--min-cell-size", mesh.options.min_cell_size,
+                "Adaptive grid: smallest cell (model units; default: what the features want, within --hex-budget); "
+                "with --cell-size it turns local refinement on")
+      ->check(kPositive);
+  m->add_option("--max-cell-size", mesh.options.max_cell_size,
+                "Adaptive grid: largest (base) cell (model units; default: from --hex-budget)")
+      ->check(kPositive);
+  m->add_option("--hex-budget", mesh.options.hex_budget, "Adaptive grid: most hexes in the base mesh")
+      ->check(CLI::Range(std::int64_t{1000}, std::int64_t{2'000'000'000}))
+      ->capture_default_str();
   m->add_option("--report", mesh.report, "Write a JSON report (stage times, counts, peak memory)");
   m->add_flag("--write-failed", mesh.write_failed, "Write the mesh even when embedding failed (to inspect it)");
 

@@ -2,8 +2,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace hexembed {
+
+std::vector<RefineRequest> requests_from_size_field(const SizeField& field, const Grid& base, double min_size) {
+  std::vector<RefineRequest> out;
+  const GridTransform& xf = base.transform();
+  for (const SizeSource& s : field.sources) {
+    if (!(s.size < base.spacing() * (1.0 - 1e-9))) continue;  // the base cell is small enough
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 corner((c & 1) ? s.box.hi.x() : s.box.lo.x(), (c & 2) ? s.box.hi.y() : s.box.lo.y(),
+                        (c & 4) ? s.box.hi.z() : s.box.lo.z());
+      const Vec3 g = xf.to_grid(corner);
+      lo = lo.cwiseMin(g);
+      hi = hi.cwiseMax(g);
+    }
+    out.push_back({lo, hi, std::max(s.size, min_size)});
+  }
+  return out;
+}
 
 std::vector<RefineRequest> requests_from_failures(const EmbedReport& report, const BaseGrid& grid, double min_size,
                                                   double refine_factor, double reach_cells) {

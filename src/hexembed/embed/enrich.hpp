@@ -5,6 +5,7 @@
 /// the paper's future work (section 7: "combine mesh enrichment with topology embedding").
 /// docs/enrichment.md describes the rounds.
 
+#include "hexembed/brep/size_field.hpp"
 #include "hexembed/embed/embed_features.hpp"
 #include "hexembed/grid/adaptive_grid.hpp"
 
@@ -35,6 +36,12 @@ struct EnrichedEmbedding {
   int rounds = 0;                               ///< embeddings run (1 when the first succeeded)
   std::vector<std::size_t> failures_per_round;  ///< per round, the embedding's failures
 };
+
+/// Refinement requests (grid space) for the sources of a size field (brep/size_field.hpp, model
+/// units) that ask for cells smaller than `base`'s: each source's box mapped to grid space (the
+/// bounds of its transformed corners), its size no smaller than `min_size`. Sources that ask for the
+/// base cell or more need nothing. Deterministic (source order).
+std::vector<RefineRequest> requests_from_size_field(const SizeField& field, const Grid& base, double min_size);
 
 /// Refinement requests (grid space) for the failures of `report` that name a place: a box of
 /// `reach_cells` local cells around it (the cell containing it on `grid`) asking for cells

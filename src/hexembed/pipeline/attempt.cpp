@@ -3,6 +3,7 @@
 #include "hexembed/core/errors.hpp"
 #include "hexembed/core/memory.hpp"
 #include "hexembed/embed/embed_features.hpp"
+#include "hexembed/embed/enrich.hpp"
 #include "hexembed/embed/inout.hpp"
 #include "hexembed/mesh/from_embedding.hpp"
 
@@ -37,6 +38,31 @@ EmbedReport embed_base(const MeshRun& run, Embedding& embedding) {
   FeatureOptions fo;
   fo.progress = run.hook();
   return embed_features(run.query(), embedding, fo);
+}
+
+/// Step 3 with enrichment: the embedding on `base` refined by the size field and around failures.
+EmbedReport embed_adaptive(const MeshRun& run, const Enrichment& en, const Grid& base, PlacementAttempt& at,
+                           Embedding& embedding) {
+  EnrichOptions eo;
+  eo.grid = en.grid;
+  eo.max_rounds = en.rounds;
+  eo.progress = run.hook();
+  EnrichedEmbedding e = embed_enriched(run.query(), base, requests_from_size_field(en.field, base, en.min_size), eo);
+  at.adaptive = std::move(e.grid);
+  at.refinement_rounds = e.rounds;
+  embedding = std::move(e.embedding);
+  return std::move(e.report);
+}
+
+/// The median length of the hexes' first edges (the verifier's cell size of a mesh).
+double median_edge(const HexMesh& mesh) {
+  std::vector<double> len;
+  len.reserve(mesh.hexes.size());
+  for (const auto& h : mesh.hexes)
+    len.push_back((mesh.nodes[static_cast<std::size_t>(h[1])] - mesh.nodes[static_cast<std::size_t>(h[0])]).norm());
+  if (len.empty()) return 0.0;
+  std::nth_element(len.begin(), len.begin() + static_cast<std::ptrdiff_t>(len.size() / 2), len.end());
+  return len[len.size() / 2];
 }
 
 /// The verifier's verdict and the quality of the attempt's mesh as it is now.
@@ -104,10 +130,15 @@ PlacementAttempt run_base(MeshRun& run, int placement, const Grid& grid, bool ce
   require_memory(estimate_grid_bytes(grid.num_cells()),
                  fmt::format("a grid of {}x{}x{} cells", grid.cells()[0], grid.cells()[1], grid.cells()[2]));
 
-  // Step 3: the base grid with ownership.
+  // Step 3: the base grid with ownership (refined first when the run has enrichment).
   run.begin("embed");
-  Embedding embedding(grid);
-  at.embedding = embed_base(run, embedding);
+  Embedding embedding;
+  if (const Enrichment* en = run.enrichment(); en && !run.baseline()) {
+    at.embedding = embed_adaptive(run, *en, grid, at, embedding);
+  } else {
+    embedding = Embedding(grid);
+    at.embedding = embed_base(run, embedding);
+  }
 
   // Step 4: the hex mesh.
   run.begin("mesh");
@@ -127,7 +158,8 @@ PlacementAttempt run_base(MeshRun& run, int placement, const Grid& grid, bool ce
 
 void complete_attempt(MeshRun& run, PlacementAttempt& at) {
   run.begin("complete");
-  const BRep& target = run.projection_target(at.grid.spacing());
+  // The projection's tessellation follows the mesh's cell size (the median edge on an adaptive grid).
+  const BRep& target = run.projection_target(at.adaptive ? median_edge(at.mesh) : at.grid.spacing());
   const BRepQuery target_query(target);
   at.completion = complete_mesh(target_query, at.mesh, completion_options(run));
   verify_and_measure(run, at);

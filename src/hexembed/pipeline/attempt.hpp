@@ -6,8 +6,10 @@
 /// placements.hpp and keeps the best.
 
 #include "hexembed/brep/query.hpp"
+#include "hexembed/brep/size_field.hpp"
 #include "hexembed/complete/complete.hpp"
 #include "hexembed/embed/embedding.hpp"
+#include "hexembed/grid/adaptive_grid.hpp"
 #include "hexembed/grid/grid.hpp"
 #include "hexembed/mesh/hex_mesh.hpp"
 #include "hexembed/pipeline/options.hpp"
@@ -15,11 +17,22 @@
 #include "hexembed/quality/mesh_quality.hpp"
 #include "hexembed/verify/verify.hpp"
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace hexembed {
+
+/// Local enrichment of a run (docs/enrichment.md): every attempt's grid is refined where the
+/// model's size field asks for cells smaller than its base cell (down to `min_size`), and again
+/// around the embedding's failures.
+struct Enrichment {
+  SizeField field;           ///< the model's size field (model units)
+  double min_size = 0.0;     ///< no cell smaller than this (model units)
+  AdaptiveGridOptions grid;  ///< levels, grading, hex limit
+  int rounds = 3;            ///< refine-and-embed-again rounds
+};
 
 /// What the attempts of one `mesh_model` call share: the model, its query, the options, one hook
 /// for every stage (`run_hook`), the run's report (stage times) and notes, and the finer CAD
@@ -40,6 +53,10 @@ class MeshRun {
   [[nodiscard]] bool baseline() const { return options_.method != MeshMethod::Embed; }
   /// Ends the current report stage and starts `stage`; throws Cancelled first when the cancel hook says so.
   void begin(const std::string& stage);
+  /// Turns local enrichment on for the attempts that follow.
+  void set_enrichment(Enrichment enrichment) { enrichment_ = std::move(enrichment); }
+  /// The run's enrichment, nullptr for uniform grids.
+  [[nodiscard]] const Enrichment* enrichment() const { return enrichment_ ? &*enrichment_ : nullptr; }
   /// Records a note and passes it to `options.on_note`.
   void note(MeshNote::Kind kind, std::string text, int placement = -1);
   /// The notes so far, in order.
@@ -60,12 +77,15 @@ class MeshRun {
   std::vector<MeshNote> notes_;
   std::optional<BRep> fine_;
   bool fine_tried_ = false;
+  std::optional<Enrichment> enrichment_;
 };
 
 /// One grid placement's result.
 struct PlacementAttempt {
   int placement = 0;                         ///< which placement (placements.hpp)
-  Grid grid;                                 ///< the placement's grid
+  Grid grid;                                 ///< the placement's grid (the base grid of an adaptive one)
+  std::shared_ptr<const AdaptiveGrid> adaptive;  ///< the adaptive grid the mesh was made on (enrichment), else null
+  int refinement_rounds = 0;                     ///< embeddings run on adaptive grids (0: uniform)
   bool centred = false;                      ///< the grid is centred on the model's box (no plane points)
   EmbedReport embedding;                     ///< the base grid's per-entity failures (none for a baseline)
   HexMesh mesh;                              ///< the base mesh, or the completed one once completed
@@ -83,8 +103,10 @@ struct PlacementAttempt {
 
 /// The base mesh on `grid` (report stages "embed", "mesh", "verify"): the feature embedding or the
 /// in-out baseline of `run.options().method`, its hex mesh, the verifier (mesh entity i is B-Rep
-/// entity i) and the quality. Throws ResourceError when the grid's cells do not fit in memory
-/// (before allocating), TopologyError naming the model when no cell lies in it, Cancelled.
+/// entity i) and the quality. With `run.enrichment()` the embedding runs on `grid` refined where
+/// the size field asks and around its failures (embed/enrich.hpp: `embed_enriched`). Throws ResourceError when the
+/// grid's cells do not fit in memory (before allocating), TopologyError naming the model when no cell lies in it,
+/// Cancelled.
 PlacementAttempt run_base(MeshRun& run, int placement, const Grid& grid, bool centred);
 
 /// Completes a valid base mesh (report stage "complete"; paper section 5): sheets, projection onto

@@ -15,6 +15,7 @@
 #include "hexembed/complete/complete.hpp"
 #include "hexembed/embed/embedding.hpp"
 #include "hexembed/embed/resolution.hpp"
+#include "hexembed/grid/adaptive_grid.hpp"
 #include "hexembed/grid/grid.hpp"
 #include "hexembed/io/write_mesh.hpp"
 #include "hexembed/mesh/hex_mesh.hpp"
@@ -25,6 +26,7 @@
 #include "hexembed/verify/verify.hpp"
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -51,7 +53,10 @@ struct FarFromGeometry {
 /// What `mesh_model` made and found.
 struct MeshResult {
   HexMesh mesh;                                ///< the mesh with ownership (also when meshing failed: to look at where)
-  Grid grid;                                   ///< the grid the mesh was made on (model units, with its transform)
+  Grid grid;  ///< the grid the mesh was made on (model units, with its transform); an adaptive grid's base
+  /// The adaptive grid the mesh was made on when the run used local enrichment (docs/enrichment.md), else null.
+  std::shared_ptr<const AdaptiveGrid> adaptive;
+  int refinement_rounds = 0;                   ///< embeddings run on adaptive grids (0: a uniform grid)
   int placement = 0;                           ///< which grid placement gave it (placements.hpp)
   bool centred = false;                        ///< that grid is centred on the model's box
   std::optional<ResolutionChoice> resolution;  ///< the cell size chosen when none was given

@@ -68,6 +68,15 @@ void validate_mesh_options(const MeshOptions& o) {
           "in [0, 180] degrees");
   require(non_negative(o.deflection), "--deflection", o.deflection, "a positive number (0: a tenth of a cell)");
   require(o.cell_budget >= 1, "--cell-budget", static_cast<double>(o.cell_budget), "at least 1");
+  require(non_negative(o.min_cell_size), "--min-cell-size", o.min_cell_size, "a positive number (0: not set)");
+  require(non_negative(o.max_cell_size), "--max-cell-size", o.max_cell_size, "a positive number (0: not set)");
+  if (o.min_cell_size > 0 && o.max_cell_size > 0 && o.min_cell_size > o.max_cell_size)
+    throw InvalidInput(
+        fmt::format("--min-cell-size {:g} is larger than --max-cell-size {:g}", o.min_cell_size, o.max_cell_size));
+  require(o.hex_budget >= 1, "--hex-budget", static_cast<double>(o.hex_budget), "at least 1");
+  require(o.max_refinement_levels >= 0 && o.max_refinement_levels <= 12, "--max-refinement-levels",
+          o.max_refinement_levels, "0 to 12");
+  require(o.refinement_rounds >= 0, "--refinement-rounds", o.refinement_rounds, "at least 0");
 }
 
 ImportOptions import_options(const MeshOptions& options, ProgressFn progress) {

@@ -61,6 +61,20 @@ struct MeshOptions {
   double feature_angle_deg = 30.0;       ///< triangle meshes: dihedral angle (degrees) of a feature edge
   double deflection = 0.0;               ///< CAD tessellation chordal deflection; 0 = a tenth of a cell
   std::int64_t cell_budget = 4'000'000;  ///< most cells the automatic resolution may choose
+  /// Local enrichment (docs/enrichment.md): an adaptive grid refined where the model's size field
+  /// asks for smaller cells, and again where the embedding fails. Without a cell size or cells it is
+  /// used when a uniform grid fine enough for every feature would put more than `hex_budget` hexes
+  /// in the model; with one, when `min_cell_size` is set.
+  /// The smallest cell an adaptive grid may have (model units); 0 = what the features ask for,
+  /// within `hex_budget` and `max_refinement_levels`.
+  double min_cell_size = 0.0;
+  /// The largest cell (the adaptive grid's base cell, model units); 0 = chosen from `hex_budget`.
+  double max_cell_size = 0.0;
+  /// Most hexes an adaptive base mesh may have (estimated before the grid is built: the
+  /// smallest cells are given up level by level until the estimate fits).
+  std::int64_t hex_budget = 1'500'000;
+  int max_refinement_levels = 6;  ///< levels of 3-refinement below the base cell (27 hexes each)
+  int refinement_rounds = 3;      ///< refine-and-embed-again rounds where the embedding fails
   /// The file the B-Rep was imported from (set by the `mesh_model` overload that takes a path). When
   /// it is a CAD file, the final stage re-tessellates it finer for the projection (with
   /// `import_options`); it also names the model in messages and is the report's "input".
@@ -91,7 +105,9 @@ PillowMode parse_pillow(std::string_view name);
 /// Throws InvalidInput, naming the option as `hexembed mesh` spells it, for: a cell size or
 /// deflection that is negative or not finite, cells or a cell budget below 1 when set, both a cell
 /// size and cells, min_quality outside [-1, 1], max_iterations below 0, a placement outside -1..3,
-/// a feature angle outside [0, 180] degrees. `mesh_model` calls it first.
+/// a feature angle outside [0, 180] degrees, a negative or non-finite min/max cell size or a min
+/// above the max, a hex budget below 1, refinement levels outside 0..12, negative refinement
+/// rounds. `mesh_model` calls it first.
 void validate_mesh_options(const MeshOptions& options);
 
 /// The import options that go with `options` (cell size, cells, deflection, feature angle), with

@@ -26,10 +26,17 @@ json array_of(const std::vector<T>& items, F item) {
 
 json grid_figures(const MeshResult& r) {
   const Grid& g = r.grid;
-  return {{"cells", {g.cells()[0], g.cells()[1], g.cells()[2]}},
-          {"cell_size", g.spacing()},
-          {"aligned", !g.transform().is_identity()},
-          {"centred", r.centred}};
+  json out = {{"cells", {g.cells()[0], g.cells()[1], g.cells()[2]}},
+              {"cell_size", g.spacing()},
+              {"aligned", !g.transform().is_identity()},
+              {"centred", r.centred}};
+  if (r.adaptive)
+    out["adaptive"] = {{"cells", r.adaptive->num_cells()},
+                       {"largest_cell", r.adaptive->max_cell_size()},
+                       {"smallest_cell", r.adaptive->min_cell_size()},
+                       {"levels", r.adaptive->deepest_level()},
+                       {"embedding_rounds", r.refinement_rounds}};
+  return out;
 }
 
 json diagnostics(const MeshResult& r) {
