@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace hexembed::cli {
@@ -19,6 +20,32 @@ nlohmann::json point_json(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
 
 std::string entity_str(const EntityRef& e) {
   return e.valid() ? fmt::format("{} {}", dim_name(e.dim), e.id) : std::string("-");
+}
+
+/// The size field's summary and the planned grid (JSON).
+nlohmann::json grid_json(const ModelInfo& info) {
+  const SizeFieldSummary& sf = info.size_field;
+  std::vector<nlohmann::json> smallest;
+  for (const SizeSource& s : sf.smallest_sources)
+    smallest.push_back({{"size", s.size},
+                        {"kind", s.feature.kind},
+                        {"entity", entity_str(s.feature.a)},
+                        {"feature", s.feature.size},
+                        {"where", point_json(s.feature.where)}});
+  nlohmann::json j = {
+      {"size_field",
+       {{"smallest", sf.smallest}, {"largest", sf.largest}, {"sources", sf.sources}, {"smallest_sources", smallest}}}};
+  if (info.grid.adaptive) {
+    const AdaptivePlan& a = *info.grid.adaptive;
+    j["adaptive"] = {{"base_cell", a.base_cell},
+                     {"smallest_cell", a.smallest_cell},
+                     {"finest_wanted", a.finest_wanted},
+                     {"estimated_hexes", a.estimated_hexes},
+                     {"uniform_hexes", a.uniform_hexes}};
+  } else if (info.grid.uniform) {
+    j["uniform"] = {{"cell_size", info.grid.uniform->cell_size}, {"reason", info.grid.uniform->reason}};
+  }
+  return j;
 }
 
 /// The description as JSON (what `--json` prints).
@@ -53,7 +80,38 @@ nlohmann::json info_json(const std::string& input, const ModelInfo& info) {
     predicted.push_back(e);
   }
   j["predicted"] = predicted;
+  j["grid"] = grid_json(info);
   return j;
+}
+
+/// The size field's summary and the planned grid (text).
+std::string grid_text(const ModelInfo& info) {
+  const SizeFieldSummary& sf = info.size_field;
+  std::string out;
+  if (sf.sources > 0) {
+    out += fmt::format("size field        cells of {:.4g} to {:.4g} wanted ({} places); the smallest:\n", sf.smallest,
+                       sf.largest, sf.sources);
+    for (const SizeSource& s : sf.smallest_sources)
+      out += fmt::format("                  {:.4g} at {}: {} {} of {:.4g}\n", s.size, point_str(s.feature.where),
+                         entity_str(s.feature.a), s.feature.kind, s.feature.size);
+  }
+  if (info.grid.adaptive) {
+    const AdaptivePlan& a = *info.grid.adaptive;
+    out += fmt::format(
+        "grid              adaptive: cells of {:.4g} (base) to {:.4g}, about {:.3g} hexes; a uniform grid capturing "
+        "the same "
+        "features ({:.4g}) would take about {:.3g} hexes ({:.3g} times as many)\n",
+        a.base_cell, a.smallest_cell, a.estimated_hexes, a.finest_wanted, a.uniform_hexes,
+        a.uniform_hexes / std::max(1.0, a.estimated_hexes));
+    if (a.smallest_cell > a.finest_wanted * (1 + 1e-9))
+      out += fmt::format(
+          "                  cells below {:.4g} would exceed the hex budget: the features that want them "
+          "are not resolved (hexembed mesh names them)\n",
+          a.smallest_cell);
+  } else if (info.grid.uniform) {
+    out += fmt::format("grid              uniform: {}\n", info.grid.uniform->reason);
+  }
+  return out;
 }
 
 /// The description as text.
@@ -96,6 +154,7 @@ std::string info_text(const std::string& input, const ModelInfo& info) {
   for (const auto& w : in.warnings) out += fmt::format("warning           {}\n", w);
   for (const PredictedProblem& p : info.predicted)
     out += fmt::format("predicted         {}: {}\n", entity_str(p.entity), p.reason);
+  out += grid_text(info);
   return out;
 }
 

@@ -117,14 +117,19 @@ void print_completion(const MeshResult& r, const MeshCommand& cmd, const CommonO
 /// The warnings of a valid mesh: features below the cell, entities far from or overhanging their geometry.
 void print_warnings(const MeshResult& r, const CommonOptions& common) {
   if (!r.features_below_cell.empty()) {
-    const std::string list = shown_list(r.features_below_cell, [](const FeatureBelowCell& s) {
+    const std::string list = shown_list(r.features_below_cell, [&r](const FeatureBelowCell& s) {
       const FeatureSize& f = s.feature;
-      return fmt::format("{} {} ({}, {:.3g}: --cell-size {:.3g})", dim_name(f.a.dim), f.a.id, f.kind, f.size,
-                         s.suggested_cell_size);
+      return fmt::format("{} {} ({}, {:.3g}: {} {:.3g})", dim_name(f.a.dim), f.a.id, f.kind, f.size,
+                         r.adaptive ? "--min-cell-size" : "--cell-size", s.suggested_cell_size);
     });
-    say(common, fmt::format("hexembed: warning: {} entities have features smaller than the cell ({:.4g}); their shape "
-                            "is not resolved: {}",
-                            r.features_below_cell.size(), r.grid.spacing(), list));
+    if (r.adaptive)
+      say(common, fmt::format("hexembed: warning: {} entities have features smaller than the adaptive grid's smallest "
+                              "cell ({:.4g}, the hex budget's limit); their shape is not resolved: {}",
+                              r.features_below_cell.size(), r.smallest_cell, list));
+    else
+      say(common, fmt::format("hexembed: warning: {} entities have features smaller than the cell ({:.4g}); their "
+                              "shape is not resolved: {}",
+                              r.features_below_cell.size(), r.grid.spacing(), list));
   }
   const std::size_t nf = r.far_entities.size(), no = r.overhangs.size();
   if (nf > 0) {

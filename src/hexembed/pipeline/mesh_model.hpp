@@ -57,6 +57,9 @@ struct MeshResult {
   /// The adaptive grid the mesh was made on when the run used local enrichment (docs/enrichment.md), else null.
   std::shared_ptr<const AdaptiveGrid> adaptive;
   int refinement_rounds = 0;                   ///< embeddings run on adaptive grids (0: a uniform grid)
+  /// The smallest cell the run allowed: the uniform cell, or the adaptive grid's limit (the budget's);
+  /// `features_below_cell` are the features smaller than it.
+  double smallest_cell = 0.0;
   int placement = 0;                           ///< which grid placement gave it (placements.hpp)
   bool centred = false;                        ///< that grid is centred on the model's box
   std::optional<ResolutionChoice> resolution;  ///< the cell size chosen when none was given

@@ -42,6 +42,8 @@ ModelInfo model_info(const BRep& brep) {
   if (info.stats.max_valence_vertex != kNone) info.max_valence_point = brep.vertex_point(info.stats.max_valence_vertex);
   predict_valence(brep, info.predicted);
   predict_resolution(info.stats.smallest_feature, info.predicted);
+  info.grid = plan_grid(query, info.stats, MeshOptions{}, grid_input(brep));
+  info.size_field = summarize(info.grid.adaptive ? info.grid.adaptive->field : measure_size_field(brep, query));
   return info;
 }
 

@@ -6,7 +6,9 @@
 
 #include "hexembed/brep/brep.hpp"
 #include "hexembed/brep/measure.hpp"
+#include "hexembed/brep/size_field.hpp"
 #include "hexembed/cad/import.hpp"
+#include "hexembed/pipeline/grid_plan.hpp"
 
 #include <filesystem>
 #include <optional>
@@ -33,6 +35,13 @@ struct ModelInfo {
   /// 6 edges), then the smallest feature with the cell size it needs (half of it: paper section 4
   /// wants cells smaller than the smallest feature) when it is known.
   std::vector<PredictedProblem> predicted;
+  /// The grid `hexembed mesh` takes at its default options (grid_plan.hpp): the uniform resolution,
+  /// or the adaptive grid with its base and smallest cells and estimated hexes.
+  GridPlan grid;
+  /// The size field's summary (brep/size_field.hpp): the smallest and largest cells the features
+  /// want, where the smallest are and why (the adaptive plan's field when there is one, else the
+  /// unclamped field).
+  SizeFieldSummary size_field;
 
   /// The model came through a CAD kernel (it has kernel faces), not from a triangle mesh.
   [[nodiscard]] bool cad() const { return import.kernel_faces > 0; }
