@@ -29,8 +29,8 @@ constexpr const char* kStage = "adaptive grid";
 constexpr std::size_t kNodeChunk = 8192;
 /// Grain of the other parallel loops (their results are written by index, so any split is fine).
 constexpr std::size_t kGrain = 4096;
-/// Lattice units per template unit at the deepest level: a template twelfth of a deepest leaf is
-/// one key unit, so a base cell is 12 * 3^deepest key units.
+/// Lattice units per deepest leaf: a template unit (1 / kTemplateUnits) of a deepest leaf is one
+/// key unit, so a base cell is kTemplateUnits * 3^deepest key units.
 constexpr std::int64_t kUnits = kTemplateUnits;
 
 template <class F>
@@ -45,8 +45,8 @@ void parallel_range(std::size_t n, F&& f) {
 /// -1. A leaf owns the nodes of its half-open box [lo, hi), closed on the domain's maximum sides, so
 /// that every node has exactly one owner.
 struct Ownership {
-  std::array<std::array<std::array<std::int8_t, 32>, 8>, kNumLeafPatterns> rank{};
-  std::array<std::array<std::int8_t, 8>, kNumLeafPatterns> count{};
+  std::array<std::array<std::vector<std::int16_t>, 8>, kNumLeafPatterns> rank;
+  std::array<std::array<std::int16_t, 8>, kNumLeafPatterns> count{};
 };
 
 const Ownership& ownership() {
@@ -55,12 +55,13 @@ const Ownership& ownership() {
     for (int code = 0; code < kNumLeafPatterns; ++code) {
       const LeafTemplate& t = leaf_template(LeafPattern::from_code(static_cast<std::uint8_t>(code)));
       for (int flags = 0; flags < 8; ++flags) {
-        std::int8_t k = 0;
+        std::int16_t k = 0;
+        x.rank[code][flags].assign(t.nodes.size(), -1);
         for (std::size_t i = 0; i < t.nodes.size(); ++i) {
           bool owned = true;
           for (int a = 0; a < 3; ++a)
             if (t.nodes[i][a] == kTemplateUnits && !(flags >> a & 1)) owned = false;
-          x.rank[code][flags][i] = owned ? k++ : std::int8_t{-1};
+          if (owned) x.rank[code][flags][i] = k++;
         }
         x.count[code][flags] = k;
       }
@@ -155,7 +156,7 @@ void AdaptiveGridBuilder::number_cells() {
   g_.leaf_first_hex_.assign(nl + 1, 0);
   for (std::size_t i = 0; i < nl; ++i) {
     g_.tree_link_[leaves_[i]] = -static_cast<std::int32_t>(i) - 1;
-    g_.leaf_first_hex_[i + 1] = g_.leaf_first_hex_[i] + template_hex_count(tree_.pattern(leaves_[i]).kind);
+    g_.leaf_first_hex_[i + 1] = g_.leaf_first_hex_[i] + template_hex_count(tree_.pattern(leaves_[i]));
   }
   const auto nc = static_cast<std::size_t>(g_.leaf_first_hex_[nl]);
   g_.cell_level_.resize(nc);

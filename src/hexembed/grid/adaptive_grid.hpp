@@ -14,9 +14,10 @@
 ///   cell  ordered by (root = base cell id, child path in the tree, template hex);
 ///   edge  ordered by (lower node id, higher node id); edge_nodes = {lower, higher};
 ///   face  ordered by (lowest node id, the rest of face_nodes), face_nodes starting at the lowest id.
-/// Positions are exact: every node is a rational point of its leaf (thirds, halves, quarters) and is
-/// keyed on the integer lattice of edge h0 / (12 * 3^deepest_level), so leaves sharing a face make the
-/// same nodes there; the position is origin + h0 * (key / (12 * 3^deepest_level)).
+/// Positions are exact: every node is a rational point of its leaf (a multiple of 1 / kTemplateUnits
+/// of its edge) and is keyed on the integer lattice of edge h0 / (kTemplateUnits * 3^deepest_level),
+/// so leaves sharing a face make the same nodes there; the position is
+/// origin + h0 * (key / (kTemplateUnits * 3^deepest_level)).
 
 #include "hexembed/core/types.hpp"
 #include "hexembed/grid/grid.hpp"
@@ -42,9 +43,10 @@ inline constexpr std::array<std::array<int, 2>, 12> kHexLocalEdges = {
 /// A conforming all-hex complex over the base grid's box, refined where requested.
 class AdaptiveGrid {
  public:
-  /// Which template a cell comes from: the leaf itself, or one of the hexes of an EDGE (1 -> 5) or
-  /// FACE (1 -> 13) transition template.
-  enum class CellKind : std::uint8_t { Regular, EdgeTemplate, FaceTemplate };
+  /// Which template a cell comes from: the leaf itself, or one of the hexes of an EDGE (1 -> 5), FACE
+  /// (1 -> 13), CORNER (1 -> 9) or COMPOSITE (1 -> 23..67) transition template (the values of
+  /// TemplateKind).
+  enum class CellKind : std::uint8_t { Regular, EdgeTemplate, FaceTemplate, CornerTemplate, CompositeTemplate };
 
   AdaptiveGrid() = default;
 

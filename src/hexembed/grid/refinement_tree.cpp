@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <bit>
 #include <cmath>
 #include <utility>
 
@@ -340,14 +339,9 @@ void RefinementTreeBuilder::compute_marks() {
 }
 
 void RefinementTreeBuilder::settle() {
-  // Balance to a fixed point from the cells refined since the last check, then mark, then refine
-  // invalid leaves (a whole set at once, so that the result does not depend on an order), and repeat.
-  // Leaves with 5 or more marks go first: they sit in a concave corner of the refined region, and
-  // refining them gives their neighbours a valid face or edge pattern. A leaf with 3 marks on one
-  // face lies under such a corner; refining it instead grows a new refined cell below the corner,
-  // which makes the next leaf below invalid in turn: refined all at once, a curved shell's staircase
-  // grew that way to the whole domain (a 20^3 grid around a sphere of radius 2: 5.8M leaves instead of
-  // 186K). Only when no leaf has 5 marks are the lighter invalid ones refined.
+  // Balance to a fixed point from the cells refined since the last check, then mark, then refine the
+  // invalid leaves (those with all eight corners marked: every other pattern has a template), all at
+  // once so that the result does not depend on an order, and repeat.
   std::vector<std::int32_t> fresh;
   for (std::int32_t p = 0; p < t_.num_tree_cells(); ++p)
     if (t_.child_[p] >= 0) fresh.push_back(p);
@@ -361,14 +355,9 @@ void RefinementTreeBuilder::settle() {
       std::sort(fresh.begin(), fresh.end());
     }
     compute_marks();
-    std::vector<std::int32_t> heavy;
     for (std::int32_t t = 0; t < t_.num_tree_cells(); ++t)
-      if (t_.child_[t] < 0 && !classify_marks(t_.marks_[t])) {
-        fresh.push_back(t);
-        if (std::popcount(t_.marks_[t]) >= 5) heavy.push_back(t);
-      }
+      if (t_.child_[t] < 0 && !classify_marks(t_.marks_[t])) fresh.push_back(t);
     if (fresh.empty()) break;
-    if (!heavy.empty()) fresh = std::move(heavy);
     for (std::int32_t u : fresh) refine(u);
     report_progress(o_.progress, kStage, std::min(0.3, 0.1 + 0.02 * round));
   }
@@ -382,7 +371,7 @@ void RefinementTreeBuilder::finish() {
   for (std::int32_t t = 0; t < t_.num_tree_cells(); ++t) {
     if (t_.child_[t] >= 0) continue;
     ++t_.num_leaves_;
-    t_.num_hexes_ += template_hex_count(t_.pattern(t).kind);
+    t_.num_hexes_ += template_hex_count(t_.pattern(t));
     t_.deepest_ = std::max<int>(t_.deepest_, t_.level_[t]);
     t_.shallowest_ = std::min<int>(t_.shallowest_, t_.level_[t]);
   }

@@ -5,7 +5,7 @@
 /// h0 / 3^(L+1)). `RefinementTree::build` refines where the requests ask, then makes the tree
 ///   - strongly balanced: leaves that share at least a node differ by at most one level, and
 ///   - valid: every leaf's corner marks form one of the patterns of refinement_templates.hpp
-///     (convexification refines the others),
+///     (convexification refines the others: leaves with all eight corners marked),
 /// alternating the two to a fixed point. The adaptive grid (adaptive_grid.hpp) replaces each leaf by
 /// its template. This part is not yet the embedding of paper section 4: it only builds the cells on
 /// which it runs.
@@ -68,7 +68,7 @@ class RefinementTree {
   [[nodiscard]] const Grid& base() const { return base_; }
   [[nodiscard]] std::int32_t num_tree_cells() const { return static_cast<std::int32_t>(child_.size()); }
   [[nodiscard]] std::int64_t num_leaves() const { return num_leaves_; }
-  /// Hexes of the leaves' templates (1, 5 or 13 per leaf).
+  /// Hexes of the leaves' templates (1 to 67 per leaf).
   [[nodiscard]] std::int64_t num_hexes() const { return num_hexes_; }
   /// The deepest level of any leaf (0 without refinement).
   [[nodiscard]] int deepest_level() const { return deepest_; }

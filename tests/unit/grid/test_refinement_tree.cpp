@@ -72,7 +72,7 @@ void check_tree(const RefinementTree& t) {
     }
     ASSERT_EQ(t.marks(c), marks) << "leaf " << c;
     ASSERT_TRUE(classify_marks(marks)) << "invalid leaf " << c;
-    hexes += template_hex_count(t.pattern(c).kind);
+    hexes += template_hex_count(t.pattern(c));
   }
   EXPECT_EQ(t.num_hexes(), hexes);
 }
