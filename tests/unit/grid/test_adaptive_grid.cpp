@@ -1,5 +1,6 @@
 // Tests of grid/adaptive_grid.cpp: without refinement the complex is the base grid; with refinement
-// (one request, an L of two, three levels, requests on the domain boundary) it is a conforming,
+// (one request, an L of two, three levels, requests on the domain boundary, concave request sets:
+// a concave edge and corner, a diagonal band, a curved wall) it is a conforming,
 // positively oriented hex complex of the box: face pairing, consistent adjacency in every direction,
 // the Euler characteristic, the volume, strong balance, coverage of the requests, the scaled
 // Jacobian per template kind; determinism; point queries against brute force; the hex count.
@@ -183,6 +184,8 @@ std::map<Kind, double> check_geometry(const AdaptiveGrid& g) {
   if (worst.count(Kind::Regular)) EXPECT_GT(worst[Kind::Regular], 1.0 - 1e-9);
   if (worst.count(Kind::EdgeTemplate)) EXPECT_GT(worst[Kind::EdgeTemplate], 0.4264 - 1e-4);
   if (worst.count(Kind::FaceTemplate)) EXPECT_GT(worst[Kind::FaceTemplate], 0.3076);
+  if (worst.count(Kind::CornerTemplate)) EXPECT_GT(worst[Kind::CornerTemplate], 0.2364);
+  if (worst.count(Kind::CompositeTemplate)) EXPECT_GT(worst[Kind::CompositeTemplate], 0.2126);
   for (GridIndex n = 0; n < g.num_nodes(); ++n) {
     int lo = 99, hi = -1;
     for (GridIndex c : g.node_cells(n)) {
@@ -205,12 +208,13 @@ void check_complex(const AdaptiveGrid& g, const char* name) {
   for (GridIndex c = 0; c < g.num_cells(); ++c) ++count[g.cell_kind(c)];
   const auto w = [&](Kind k) { return worst.count(k) ? worst.at(k) : 1.0; };
   std::printf(
-      "%s: %lld cells (%d regular, %d edge-template, %d face-template), levels %d..%d; min scaled Jacobian "
-      "regular %.4f, edge %.4f, face %.4f\n",
+      "%s: %lld cells (%d regular, %d edge, %d face, %d corner, %d composite), levels %d..%d; min scaled "
+      "Jacobian regular %.4f, edge %.4f, face %.4f, corner %.4f, composite %.4f\n",
       name, static_cast<long long>(g.num_cells()), count[Kind::Regular], count[Kind::EdgeTemplate],
-      count[Kind::FaceTemplate],
+      count[Kind::FaceTemplate], count[Kind::CornerTemplate], count[Kind::CompositeTemplate],
       static_cast<int>(std::log(g.base().spacing() / g.max_cell_size()) / std::log(3.0) + 0.5), g.deepest_level(),
-      w(Kind::Regular), w(Kind::EdgeTemplate), w(Kind::FaceTemplate));
+      w(Kind::Regular), w(Kind::EdgeTemplate), w(Kind::FaceTemplate), w(Kind::CornerTemplate),
+      w(Kind::CompositeTemplate));
 }
 
 // Every cell whose bounding box meets the request's box is at most the requested size (or the
@@ -287,6 +291,47 @@ TEST(AdaptiveGrid, ConcaveMultiLevelAndBoundaryRequests) {
   EXPECT_EQ(count_adaptive_cells(kBase, rs, o), g.num_cells());
 }
 
+// Request sets whose refined regions are concave: an L (a concave edge), three bars meeting at a
+// corner (a concave corner and the tripods around it), a diagonal band (staircases along a slanted
+// curve, two levels) and a thin curved wall; each complex conforming, with the corner and composite
+// templates in it.
+std::vector<RefineRequest> concave_requests() {
+  std::vector<RefineRequest> rs = {// L in the plane z = 2.5: a concave edge along z at its inner corner.
+                                   {Vec3(0.4, -0.9, 2.1), Vec3(1.9, -0.7, 2.9), 0.5 / 3.0},
+                                   {Vec3(0.4, -0.9, 2.1), Vec3(0.6, 0.7, 2.9), 0.5 / 3.0},
+                                   // Three bars along x, y, z from the corner (2.6, 0.6, 3.1).
+                                   {Vec3(1.6, 0.5, 3.0), Vec3(2.6, 0.65, 3.15), 0.5 / 9.0},
+                                   {Vec3(2.45, -0.4, 3.0), Vec3(2.6, 0.65, 3.15), 0.5 / 9.0},
+                                   {Vec3(2.45, 0.5, 2.3), Vec3(2.6, 0.65, 3.15), 0.5 / 9.0}};
+  // A slanted line of small boxes.
+  for (int i = 0; i <= 20; ++i) {
+    const Vec3 p = Vec3(0.5, 0.2, 2.2) + (Vec3(1.8, 0.8, 2.9) - Vec3(0.5, 0.2, 2.2)) * (i / 20.0);
+    rs.push_back({p - Vec3::Constant(0.04), p + Vec3::Constant(0.04), 0.5 / 9.0});
+  }
+  // A quarter cylinder wall of radius 0.8 about the z axis through (1.5, -1, *).
+  for (int i = 0; i <= 16; ++i) {
+    const double phi = M_PI / 2 * i / 16.0;
+    const Vec3 p(1.5 + 0.8 * std::cos(phi), -1.0 + 0.8 * std::sin(phi), 2.5);
+    rs.push_back({p - Vec3(0.05, 0.05, 0.3), p + Vec3(0.05, 0.05, 0.3), 0.5 / 3.0});
+  }
+  return rs;
+}
+
+TEST(AdaptiveGrid, ConcaveRequestSetsAreConforming) {
+  const std::vector<RefineRequest> rs = concave_requests();
+  AdaptiveGridOptions o;
+  o.grading_cells = 1.0;
+  const AdaptiveGrid g = AdaptiveGrid::build(kBase, rs, o);
+  EXPECT_EQ(g.deepest_level(), 2);
+  check_complex(g, "concave request sets");
+  for (const RefineRequest& r : rs) check_covered(g, r, o.max_level);
+  std::map<Kind, int> count;
+  for (GridIndex c = 0; c < g.num_cells(); ++c) ++count[g.cell_kind(c)];
+  EXPECT_GT(count[Kind::CornerTemplate], 0);
+  EXPECT_GT(count[Kind::CompositeTemplate], 0);
+  EXPECT_EQ(count_adaptive_cells(kBase, rs, o), g.num_cells());
+}
+
 bool same(const AdaptiveGrid& a, const AdaptiveGrid& b) {
   if (a.num_nodes() != b.num_nodes() || a.num_cells() != b.num_cells() || a.num_faces() != b.num_faces() ||
       a.num_edges() != b.num_edges())
@@ -313,13 +358,18 @@ bool same(const AdaptiveGrid& a, const AdaptiveGrid& b) {
 }
 
 TEST(AdaptiveGrid, DeterministicForAnyThreadCount) {
-  const std::vector<RefineRequest> rs = {{Vec3(0.5, -0.5, 2.2), Vec3(2.0, 0.5, 2.4), 0.5 / 9.0},
-                                         {Vec3(2.6, 0.8, 3.3), Vec3(2.7, 0.9, 3.5), 0.5 / 27.0}};
+  std::vector<RefineRequest> rs = {{Vec3(0.5, -0.5, 2.2), Vec3(2.0, 0.5, 2.4), 0.5 / 9.0},
+                                   {Vec3(2.6, 0.8, 3.3), Vec3(2.7, 0.9, 3.5), 0.5 / 27.0}};
+  const std::vector<RefineRequest> concave = concave_requests();
+  rs.insert(rs.end(), concave.begin(), concave.end());
   const auto build = [&](int threads) {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     return AdaptiveGrid::build(kBase, rs, {});
   };
   const AdaptiveGrid a = build(1), b = build(2), c = build(2);
+  std::map<Kind, int> count;
+  for (GridIndex k = 0; k < a.num_cells(); ++k) ++count[a.cell_kind(k)];
+  EXPECT_GT(count[Kind::CompositeTemplate], 0);
   EXPECT_TRUE(same(a, b));
   EXPECT_TRUE(same(b, c));
 }

@@ -343,6 +343,50 @@ TEST(RefinementTemplates, MinimumScaledJacobianPerKind) {
   EXPECT_NEAR(worst[TemplateKind::Composite], 0.2127, 1e-4);
 }
 
+TEST(RefinementTemplates, CompositeClassesHexesAndMinimumScaledJacobian) {
+  // Per class of split-edge sets (told apart by their edge count and the degrees of their corners),
+  // the hexes of its composite and the smallest minimum scaled Jacobian over its placements, as
+  // measured and tabulated in docs/enrichment.md ("Composite templates").
+  struct Expect {
+    const char* name;
+    int hexes;
+    double min_sj;
+  };
+  const std::map<std::vector<int>, Expect> classes = {{{2, 1, 1, 1, 1}, {"two opposite edges", 23, 0.3465}},
+                                                      {{3, 3, 1, 1, 1}, {"tripod", 31, 0.3254}},
+                                                      {{3, 2, 2, 1, 1}, {"path of three", 31, 0.2919}},
+                                                      {{4, 2, 2, 2, 1, 1}, {"path of four", 39, 0.2854}},
+                                                      {{5, 3, 2, 2, 2, 1}, {"face and edge", 43, 0.2449}},
+                                                      {{6, 3, 3, 2, 2, 1, 1}, {"face and two edges", 51, 0.2449}},
+                                                      {{6, 2, 2, 2, 2, 2, 2}, {"hexagon", 55, 0.2742}},
+                                                      {{7, 3, 3, 2, 2, 2, 2}, {"concave edge", 55, 0.2127}},
+                                                      {{9, 3, 3, 3, 3, 2, 2, 2}, {"concave corner", 67, 0.2127}}};
+  std::map<std::vector<int>, double> worst;
+  for (const LeafPattern& p : all_patterns()) {
+    if (p.kind != TemplateKind::Composite) continue;
+    const auto split = split_pairs(p.index);
+    std::vector<int> degree(8, 0);
+    for (const auto& [a, b] : split) ++degree[a], ++degree[b];
+    std::sort(degree.rbegin(), degree.rend());
+    std::vector<int> key = {static_cast<int>(split.size())};
+    for (int d : degree)
+      if (d > 0) key.push_back(d);
+    ASSERT_TRUE(classes.count(key)) << "composite " << p.index << " of no known class";
+    const LeafTemplate& t = leaf_template(p);
+    EXPECT_EQ(static_cast<int>(t.hexes.size()), classes.at(key).hexes) << classes.at(key).name;
+    double m = 1.0;
+    for (std::size_t h = 0; h < t.hexes.size(); ++h)
+      m = std::min(m, hex_scaled_jacobian(hex_points(t, static_cast<int>(h))));
+    worst[key] = worst.count(key) ? std::min(worst[key], m) : m;
+  }
+  EXPECT_EQ(worst.size(), classes.size());
+  for (const auto& [key, m] : worst) {
+    std::printf("composite %-18s %2d hexes, min scaled Jacobian %.4f\n", classes.at(key).name, classes.at(key).hexes,
+                m);
+    EXPECT_NEAR(m, classes.at(key).min_sj, 5e-5) << classes.at(key).name;
+  }
+}
+
 TEST(RefinementTemplates, ExistingTemplatesKeepTheirNodes) {
   // The EDGE and FACE templates in twelfths, as before the corner and composite templates: the
   // canonical placements' node sets.

@@ -12,7 +12,10 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <set>
 #include <vector>
 
 namespace hexembed {
@@ -148,11 +151,12 @@ TEST(RefinementTree, ConcaveUnionsAndBoundaryRequestsStayValid) {
 }
 
 TEST(RefinementTree, ConvexificationStaysNearACurvedShell) {
-  // Small boxes on a sphere of radius 1.5 in a 12^3 grid: the concave inside and the staircase
-  // outside are convexified (the shell's box fills up), but nothing spreads beyond the requests'
-  // bounding box dilated by the grading and the balance layers (less than grading + 2 base cells).
-  // Refining all invalid leaves at once, lightest included, refined every root here (46656 leaves;
-  // now 15040).
+  // Small boxes on a sphere of radius 1.5 in a 12^3 grid, to level 1: nothing spreads beyond the
+  // requests' bounding box dilated by the grading and the balance layers (less than grading + 2 base
+  // cells). With only convex templates, refining all invalid leaves at once, lightest included,
+  // refined every root here (46656 leaves); refining those with 5 or more marks first, 15040; with a
+  // template for every pattern but all eight marks, 14806 (the grading alone refines most roots
+  // within 3.5 cells of the centre here).
   const Grid base(Vec3::Zero(), 1.0, {12, 12, 12});
   const Vec3 centre = Vec3::Constant(6.1);
   std::vector<RefineRequest> rs;
@@ -163,6 +167,7 @@ TEST(RefinementTree, ConvexificationStaysNearACurvedShell) {
     rs.push_back({p - Vec3::Constant(0.1), p + Vec3::Constant(0.1), 1.0 / 3.0});
   }
   const RefinementTree t = RefinementTree::build(base, rs, {});
+  std::printf("shell to level 1: %lld leaves\n", static_cast<long long>(t.num_leaves()));
   check_tree(t);
   for (const RefineRequest& r : rs) check_covered(t, r, 6);
   const double reach = 1.6 + AdaptiveGridOptions{}.grading_cells + 2.0;
@@ -173,6 +178,102 @@ TEST(RefinementTree, ConvexificationStaysNearACurvedShell) {
       EXPECT_LE(static_cast<double>(t.coord(c)[a] + 1), centre[a] + reach) << "refined root " << c;
     }
   }
+}
+
+// The cells of level - 1 that the request rule itself refines: their closed box meets a request's
+// box dilated by the grading times their edge (the rule of refinement_tree.hpp, computed here by
+// brute force over each request's range of cells).
+std::set<std::array<std::int64_t, 3>> requested_parents(const RefinementTree& t, std::span<const RefineRequest> rs,
+                                                        int level, double grading) {
+  std::set<std::array<std::int64_t, 3>> out;
+  const Grid& g = t.base();
+  const double scale = std::pow(3.0, level - 1) / g.spacing();
+  for (const RefineRequest& r : rs) {
+    std::array<std::int64_t, 3> lo{}, hi{};
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::max<std::int64_t>(
+          0, static_cast<std::int64_t>(std::floor((r.lo[a] - g.origin()[a]) * scale - grading)) - 1);
+      hi[a] = std::min<std::int64_t>(t.extent(level - 1, a) - 1,
+                                     static_cast<std::int64_t>(std::ceil((r.hi[a] - g.origin()[a]) * scale + grading)));
+    }
+    for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+      for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+        for (std::int64_t i = lo[0]; i <= hi[0]; ++i) {
+          const std::array<std::int64_t, 3> c{i, j, k};
+          bool meets = true;
+          for (int a = 0; a < 3; ++a) {
+            const auto ca = static_cast<double>(c[a]);
+            meets = meets && ca <= (r.hi[a] - g.origin()[a]) * scale + grading &&
+                    ca + 1.0 >= (r.lo[a] - g.origin()[a]) * scale - grading;
+          }
+          if (meets) out.insert(c);
+        }
+  }
+  return out;
+}
+
+// The refined cells of `level`, as coordinates.
+std::set<std::array<std::int64_t, 3>> refined_cells(const RefinementTree& t, int level) {
+  std::set<std::array<std::int64_t, 3>> out;
+  for (std::int32_t c = 0; c < t.num_tree_cells(); ++c)
+    if (!t.is_leaf(c) && t.level(c) == level) out.insert({t.coord(c)[0], t.coord(c)[1], t.coord(c)[2]});
+  return out;
+}
+
+TEST(RefinementTree, AShellRefinesOnlyWhatItsRequestsAsk) {
+  // Small boxes over a sphere of radius 1.5 (half-width 2/9, every 2/9) in a 12^3 grid, to level 2.
+  // With a template for every pattern but all eight corners marked, convexification refines only
+  // leaves whose eight corners are all corners of refined cells: pockets that a smooth shell hardly
+  // makes. So the refined level-1 cells are those the requests ask for (they all are: coverage)
+  // plus at most 2 %. Before the corner and composite templates the shell's box was filled: at
+  // level 3 (bench_adaptive_grid, BM_Shell) 1,061,210 leaves at level 3 where the requests ask for
+  // 580,878; now 581,310.
+  const Grid base(Vec3::Zero(), 1.0, {12, 12, 12});
+  const Vec3 centre = Vec3::Constant(6.1);
+  const double size = 1.0 / 9.0, w = 2.0 * size;
+  std::vector<RefineRequest> rs;
+  const int n = static_cast<int>(std::ceil(4.0 * M_PI * 1.5 * 1.5 / (w * w)));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1.0 - z * z), phi = 2.39996323 * i;
+    const Vec3 p = centre + 1.5 * Vec3(r * std::cos(phi), r * std::sin(phi), z);
+    rs.push_back({p - Vec3::Constant(w), p + Vec3::Constant(w), size});
+  }
+  const RefinementTree t = RefinementTree::build(base, rs, {});
+  check_tree(t);
+  const auto asked = requested_parents(t, rs, 2, AdaptiveGridOptions{}.grading_cells);
+  const auto refined = refined_cells(t, 1);
+  for (const auto& c : asked) EXPECT_TRUE(refined.count(c)) << "requested cell not refined";
+  std::printf("shell to level 2: %zu level-1 cells refined, %zu asked for by the requests\n", refined.size(),
+              asked.size());
+  EXPECT_LE(static_cast<double>(refined.size()), 1.02 * static_cast<double>(asked.size()));
+  EXPECT_EQ(t.deepest_level(), 2);
+}
+
+TEST(RefinementTree, ADiagonalBandDoesNotFillItsBoundingBox) {
+  // Boxes of half-width 0.1 every 0.1 along the segment (2, 2, 2) -> (10, 8, 6), level 2: a slanted
+  // curve. Its level-2 leaves are those the requests ask for (27 per requested level-1 cell), far
+  // fewer than the level-2 cells of its bounding box (before the concave templates, 349,920 leaves
+  // for a box of 155,662 cells; now 49,248).
+  const Grid base(Vec3::Zero(), 1.0, {12, 12, 12});
+  std::vector<RefineRequest> rs;
+  const Vec3 a(2, 2, 2), b(10, 8, 6);
+  const int n = static_cast<int>((b - a).norm() / 0.1);
+  for (int i = 0; i <= n; ++i) {
+    const Vec3 p = a + (b - a) * (static_cast<double>(i) / n);
+    rs.push_back({p - Vec3::Constant(0.1), p + Vec3::Constant(0.1), 1.0 / 9.0});
+  }
+  const RefinementTree t = RefinementTree::build(base, rs, {});
+  check_tree(t);
+  const auto asked = requested_parents(t, rs, 2, AdaptiveGridOptions{}.grading_cells);
+  const auto refined = refined_cells(t, 1);
+  for (const auto& c : asked) EXPECT_TRUE(refined.count(c)) << "requested cell not refined";
+  EXPECT_LE(static_cast<double>(refined.size()), 1.02 * static_cast<double>(asked.size()));
+  std::int64_t leaves2 = 0;
+  for (std::int32_t c : t.leaves_in_order()) leaves2 += t.level(c) == 2;
+  const double box = (8.2 * 9) * (6.2 * 9) * (4.2 * 9);
+  std::printf("diagonal band: %lld level-2 leaves, %zu level-1 cells asked for, bounding box %.0f level-2 cells\n",
+              static_cast<long long>(leaves2), asked.size(), box);
+  EXPECT_LT(static_cast<double>(leaves2), 0.5 * box);
 }
 
 TEST(RefinementTree, FindReturnsTheDeepestCellContaining) {
