@@ -18,6 +18,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cmath>
 #include <unordered_set>
 #include <vector>
@@ -139,6 +140,10 @@ void BM_Shell(benchmark::State& state) {
   // cells of thickness (the request boxes and the grading make it about twice that thick).
   state.counters["shell_area_x10"] = 4.0 * M_PI * s.radius * s.radius * std::pow(27.0, 2) * 10.0;
   state.counters["hexes"] = static_cast<double>(g.num_cells());
+  std::array<double, 5> kind{};
+  for (GridIndex c = 0; c < g.num_cells(); ++c) kind[static_cast<int>(g.cell_kind(c))] += 1.0;
+  state.counters["corner_hexes"] = kind[static_cast<int>(AdaptiveGrid::CellKind::CornerTemplate)];
+  state.counters["composite_hexes"] = kind[static_cast<int>(AdaptiveGrid::CellKind::CompositeTemplate)];
   state.counters["bytes_per_hex"] = static_cast<double>(g.memory_bytes()) / static_cast<double>(g.num_cells());
 }
 
