@@ -184,9 +184,10 @@ std::uint8_t split_ends(std::uint8_t marks) {
 std::vector<int> face_split_edges(std::uint8_t marks, int f) {
   std::vector<int> out;
   const std::uint8_t fm = face_mask(f);
+  const std::uint16_t split = split_edges(marks);
   for (int e = 0; e < 12; ++e) {
     const auto c = local_edge_corners(e);
-    if ((split_edges(marks) >> e & 1) && (fm >> c[0] & 1) && (fm >> c[1] & 1)) out.push_back(e);
+    if ((split >> e & 1) && (fm >> c[0] & 1) && (fm >> c[1] & 1)) out.push_back(e);
   }
   return out;
 }
@@ -298,7 +299,8 @@ std::array<std::array<std::int64_t, 2>, 3> core_box(std::uint8_t ends) {
       if (image != ends) continue;
       std::array<std::array<std::int64_t, 2>, 3> box{};
       for (int a = 0; a < 3; ++a) {
-        const std::int64_t lo = c.box[2 * a] * (kU / 12), hi = c.box[2 * a + 1] * (kU / 12);
+        const std::size_t i = 2 * static_cast<std::size_t>(a);
+        const std::int64_t lo = c.box[i] * (kU / 12), hi = c.box[i + 1] * (kU / 12);
         box[a] = s.flip[a] ? std::array<std::int64_t, 2>{kU - hi, kU - lo} : std::array<std::int64_t, 2>{lo, hi};
       }
       return box;
