@@ -1,6 +1,6 @@
 // Tests of grid/adaptive_grid.cpp: without refinement the complex is the base grid; with refinement
 // (one request, an L of two, three levels, requests on the domain boundary, concave request sets:
-// a concave edge and corner, a diagonal band, a curved wall) it is a conforming,
+// a concave edge and corner, a diagonal band, a curved wall; random boxes) it is a conforming,
 // positively oriented hex complex of the box: face pairing, consistent adjacency in every direction,
 // the Euler characteristic, the volume, strong balance, coverage of the requests, the scaled
 // Jacobian per template kind; determinism; point queries against brute force; the hex count.
@@ -21,6 +21,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <string>
 
 namespace hexembed {
 namespace {
@@ -330,6 +331,36 @@ TEST(AdaptiveGrid, ConcaveRequestSetsAreConforming) {
   EXPECT_GT(count[Kind::CornerTemplate], 0);
   EXPECT_GT(count[Kind::CompositeTemplate], 0);
   EXPECT_EQ(count_adaptive_cells(kBase, rs, o), g.num_cells());
+}
+
+TEST(AdaptiveGrid, RandomRequestSetsAreConforming) {
+  // Random boxes (some thin, some on the domain boundary) with random sizes down to level 3: mark
+  // patterns of every kind, in every placement the tree happens to make, at several levels.
+  std::map<Kind, int> total;
+  for (const unsigned seed : {1u, 2u, 3u, 4u, 5u}) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const Vec3 lo = domain_lo(kBase), hi = domain_hi(kBase);
+    std::vector<RefineRequest> rs;
+    for (int i = 0; i < 6; ++i) {
+      Vec3 a, b;
+      for (int k = 0; k < 3; ++k) {
+        const double c = lo[k] + (hi[k] - lo[k]) * u(rng), half = 0.3 * u(rng) * u(rng);
+        a[k] = c - half;
+        b[k] = c + half;
+      }
+      rs.push_back({a, b, 0.5 / std::pow(3.0, 1 + static_cast<int>(3 * u(rng)))});
+    }
+    AdaptiveGridOptions o;
+    o.grading_cells = 0.5;
+    const AdaptiveGrid g = AdaptiveGrid::build(kBase, rs, o);
+    check_complex(g, ("random requests, seed " + std::to_string(seed)).c_str());
+    for (const RefineRequest& r : rs) check_covered(g, r, o.max_level);
+    for (GridIndex c = 0; c < g.num_cells(); ++c) ++total[g.cell_kind(c)];
+    EXPECT_EQ(count_adaptive_cells(kBase, rs, o), g.num_cells());
+  }
+  EXPECT_GT(total[Kind::CornerTemplate], 0);
+  EXPECT_GT(total[Kind::CompositeTemplate], 0);
 }
 
 bool same(const AdaptiveGrid& a, const AdaptiveGrid& b) {
