@@ -75,7 +75,7 @@ constexpr SmallHex kUnitCube = {
 /// mirror symmetries that keep the axes (the ones that keep the primary-edge rule of the corner
 /// transition): the marks that end a split edge, then the core box [lo, hi] per axis in twelfths
 /// (x lo, x hi, y lo, y hi, z lo, z hi). Chosen by a local search over twelfths that maximises the
-/// template's minimum scaled Jacobian (docs/enrichment.md, "Composite templates").
+/// template's minimum scaled Jacobian (docs/enrichment.md, "COMPOSITE templates").
 struct CoreBox {
   std::uint8_t marks;
   std::array<std::int8_t, 6> box;

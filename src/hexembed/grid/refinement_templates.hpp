@@ -13,7 +13,7 @@
 ///   - two split edges meeting at a corner (3 marks): the 2D corner transition, 7 quads: the 1->4
 ///     transition of the *primary* edge (the one along the lower global axis, x before y before z),
 ///     whose end quad at the corner is split again by the 1->4 transition of the other edge
-///     (docs/enrichment.md, "Corner transition");
+///     (docs/enrichment.md, "2D corner transition");
 ///   - four split edges (4 marks): 3x3.
 /// Two leaves of one level sharing a face see the same marks, hence the same pattern on it: the union
 /// of all templates is conforming. The leaf's template follows from its split edges:

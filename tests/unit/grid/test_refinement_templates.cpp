@@ -346,7 +346,7 @@ TEST(RefinementTemplates, MinimumScaledJacobianPerKind) {
 TEST(RefinementTemplates, CompositeClassesHexesAndMinimumScaledJacobian) {
   // Per class of split-edge sets (told apart by their edge count and the degrees of their corners),
   // the hexes of its composite and the smallest minimum scaled Jacobian over its placements, as
-  // measured and tabulated in docs/enrichment.md ("Composite templates").
+  // measured and tabulated in docs/enrichment.md ("COMPOSITE templates").
   struct Expect {
     const char* name;
     int hexes;
