@@ -62,7 +62,7 @@ double estimated_hexes(const BRepQuery& query, const Grid& base, const std::vect
       inside += query.locate(base.transform().to_model(centre)) != kNone ? 1 : 0;
     }
     double level_hexes = 0.0;
-    for (std::int32_t t : leaves) level_hexes += template_hex_count(tree.pattern(t).kind);
+    for (std::int32_t t : leaves) level_hexes += template_hex_count(tree.pattern(t));
     hexes += level_hexes * static_cast<double>(inside) / static_cast<double>(sampled);
   }
   return hexes;
