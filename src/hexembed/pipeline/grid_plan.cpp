@@ -68,44 +68,88 @@ double estimated_hexes(const BRepQuery& query, const Grid& base, const std::vect
   return hexes;
 }
 
+namespace {
+
+/// The base cells plan_adaptive_grid tries, finest first: the cell that puts a third of the budget
+/// in the model and at most a budget of cells in its box, then coarser by a factor of sqrt(3) up to
+/// 20 cells along the longest side (all within the feature rule). A cell size, cells or
+/// max_cell_size of the options is the only candidate.
+std::vector<double> base_cell_candidates(const BRepStats& stats, const MeshOptions& o) {
+  const Vec3 box = stats.box.size();
+  const double longest = box.maxCoeff();
+  if (o.max_cell_size > 0) return {o.max_cell_size};
+  if (o.cell_size > 0) return {o.cell_size};
+  if (o.cells > 0) return {longest / static_cast<double>(o.cells)};
+  const double volume = std::max(stats.total_volume, 1e-300);
+  const double budget = static_cast<double>(o.hex_budget);
+  const double coarsest = longest / 20.0;
+  double h0 = std::max(std::cbrt(3.0 * volume / budget), std::cbrt(box.prod() / budget));
+  h0 = std::clamp(h0, feature_cell(stats), coarsest);
+  std::vector<double> out{h0};
+  for (double h = h0 * std::sqrt(3.0); h < coarsest * (1.0 + 1e-9) && out.size() < 6; h *= std::sqrt(3.0))
+    out.push_back(h);
+  return out;
+}
+
+/// A base grid and how far its refinement gets within the budget.
+struct Descent {
+  double smallest_cell = 0.0;
+  double estimated_hexes = 0.0;
+};
+
+/// From the base grid `base`, one level finer (a third) at a time towards `finest_wanted` while
+/// the field wants it and the estimate stays within `budget`.
+Descent descend(const BRepQuery& query, const Grid& base, const SizeField& field, double finest_wanted,
+                double budget, const AdaptiveGridOptions& options) {
+  Descent d;
+  d.smallest_cell = base.spacing();
+  d.estimated_hexes = estimated_hexes(query, base, {}, options);
+  while (d.smallest_cell > finest_wanted * (1.0 + 1e-9)) {
+    const double next = std::max(finest_wanted, d.smallest_cell / 3.0);
+    const double hexes = estimated_hexes(query, base, requests_from_size_field(field, base, next), options);
+    if (hexes > budget) break;
+    d.smallest_cell = next;
+    d.estimated_hexes = hexes;
+  }
+  return d;
+}
+
+}  // namespace
+
 AdaptivePlan plan_adaptive_grid(const BRepQuery& query, const BRepStats& stats, const MeshOptions& o,
                                 const GridInput& input, const GridOptions& first) {
   AdaptivePlan plan;
   const AdaptiveGridOptions grid_options = adaptive_grid_options(o, run_hook(o));
-  // Step 1: the base cell.
-  const Vec3 box = stats.box.size();
-  const double longest = box.maxCoeff();
   const double volume = std::max(stats.total_volume, 1e-300);
   const double budget = static_cast<double>(o.hex_budget);
-  double h0 = std::max(std::cbrt(3.0 * volume / budget), std::cbrt(box.prod() / budget));
-  h0 = std::clamp(h0, feature_cell(stats), longest / 20.0);
-  if (o.cell_size > 0) h0 = o.cell_size;
-  if (o.cells > 0) h0 = longest / static_cast<double>(o.cells);
-  if (o.max_cell_size > 0) h0 = o.max_cell_size;
-  GridOptions go = first;
-  go.cells = 0;
-  go.cell_size = h0;
-  const Grid base = make_grid(input.points, input.normals, go);
-  plan.base_cell = base.spacing();
-  // Step 2: the size field, down to the deepest level below the base cell.
+  // Step 1: the candidate base cells, finest first.
+  const std::vector<double> candidates = base_cell_candidates(stats, o);
+  // Step 2: the size field, from the coarsest candidate down to the deepest level below the finest.
   SizeFieldOptions so;
-  so.min_size = std::max(o.min_cell_size, h0 / std::pow(3.0, o.max_refinement_levels));
-  so.max_size = h0;
+  so.min_size = std::max(o.min_cell_size, candidates.front() / std::pow(3.0, o.max_refinement_levels));
+  so.max_size = candidates.back();
   so.progress = run_hook(o);
   plan.field = measure_size_field(query.brep(), query, so);
   plan.finest_wanted = std::max(so.min_size, summarize(plan.field).smallest);
-  const double f = std::min(plan.finest_wanted, h0);
-  plan.uniform_hexes = volume / (f * f * f);
-  // Step 3: one level finer at a time while the features want it and the estimate fits.
-  plan.smallest_cell = h0;
-  plan.estimated_hexes = estimated_hexes(query, base, {}, grid_options);
-  while (plan.smallest_cell > plan.finest_wanted * (1.0 + 1e-9)) {
-    const double next = std::max(plan.finest_wanted, plan.smallest_cell / 3.0);
-    const double hexes = estimated_hexes(query, base, requests_from_size_field(plan.field, base, next), grid_options);
-    if (hexes > budget) break;
-    plan.smallest_cell = next;
-    plan.estimated_hexes = hexes;
+  // Step 3: each base cell descends as far as the budget allows; the one reaching the smallest cell
+  // wins, the finer base on a tie. A base reaching what the field wants ends the search.
+  bool chosen = false;
+  for (const double h0 : candidates) {
+    GridOptions go = first;
+    go.cells = 0;
+    go.cell_size = h0;
+    const Grid base = make_grid(input.points, input.normals, go);
+    const Descent d = descend(query, base, plan.field, plan.finest_wanted, budget, grid_options);
+    if (!chosen || d.smallest_cell < plan.smallest_cell * (1.0 - 1e-9)) {
+      plan.base_cell = base.spacing();
+      plan.smallest_cell = d.smallest_cell;
+      plan.estimated_hexes = d.estimated_hexes;
+      chosen = true;
+    }
+    if (d.smallest_cell <= plan.finest_wanted * (1.0 + 1e-9)) break;
   }
+  const double f = std::min(plan.finest_wanted, plan.base_cell);
+  plan.uniform_hexes = volume / (f * f * f);
   return plan;
 }
 
