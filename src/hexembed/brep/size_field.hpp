@@ -4,7 +4,7 @@
 /// size wanted there and the entities that want it (issue 14, local enrichment). The paper asks for
 /// cells "approximately smaller than the smallest feature size" (section 4); a uniform grid takes
 /// the smallest over the whole model (`choose_resolution`), an adaptive grid takes each feature's
-/// own size where that feature is. Rules and their justification: docs/size_field.md.
+/// own size where that feature is. Rules and their justification: docs/enrichment.md, "Size field".
 ///
 /// Units: everything here is in model units, in the model's frame. The grid module lies above
 /// brep in the dependency order, so mapping a source to grid space is the caller's: the box's
@@ -81,7 +81,7 @@ struct SizeField {
 /// "vertex near curve".
 const std::vector<std::string>& size_kinds();
 
-/// Measures where the B-Rep needs which cell size (docs/size_field.md), in model units:
+/// Measures where the B-Rep needs which cell size (docs/enrichment.md, "Size field"), in model units:
 /// - "short curve": each curve's length; box = the curve's box; a = the curve;
 /// - "curve turning": at each polyline point where the curve turns, the radius R of the circle
 ///   through its two segments (R = mean segment / (2 sin(turn / 2)), exact on an inscribed
