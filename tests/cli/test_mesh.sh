@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job as a user runs it: mesh the bundled L-bracket (final stage, four formats), check it, and the properties a user relies
 # on: byte-identical output for any thread count, ASCII and binary MSH agree, the JSON report, and a
-# meshing failure exits 1 with per-entity (valence 7) or per-region (inverted hexes) diagnostics and writes nothing.
+# meshing failure exits 1 with per-entity (a slot below the cell) or per-region (inverted hexes) diagnostics and writes nothing.
 source "$(dirname "$0")/lib.sh"
 MODEL="$SRC/examples/lbracket.step"
 [ -f "$MODEL" ] || { echo "missing $MODEL"; exit 1; }
@@ -61,16 +61,29 @@ grep -q "after a second attempt with the guarded relaxation; the first ended at"
 /usr/bin/python3 -c 'import json,sys; c=json.load(open(sys.argv[1]))["completion"]; sys.exit(0 if "first_attempt_min_scaled_jacobian" in c and isinstance(c["guarded_relaxation"], bool) else 1)' "$WORK/pn.json" \
   && pass || fail "the report lacks the first attempt: $(head -c 400 "$WORK/pn.json")"
 
-# A vertex of valence 7 cannot be embedded: exit 1, the diagnostic names the vertex, no mesh written.
+# A vertex of valence 7 gets a pillowed node (valence enrichment): exit 0, the note says so.
 PYR7="$SHARED/models/paper/pyramid7.step"
 if [ -f "$PYR7" ]; then
-  "$HEXEMBED" mesh "$PYR7" --cells 20 -o "$WORK/o/p7.msh" 2>"$WORK/err7"
+  mkdir -p "$WORK/o7"
+  "$HEXEMBED" mesh "$PYR7" --cells 20 --stage base -o "$WORK/o7/p7.msh" 2>"$WORK/err7"
   rc=$?
-  [ $rc -eq 1 ] && pass || fail "pyramid7 exited $rc, expected 1"
-  grep -q "vertex [0-9]*: valence" "$WORK/err7" && pass || fail "no valence diagnostic: $(cat "$WORK/err7")"
-  [ ! -e "$WORK/o/p7.msh" ] && pass || fail "a failed mesh was written"
-  [ -z "$(ls -A "$WORK/o" | grep -v -E '^(a|b|c)\.(msh|vtu|exo|inp)$|^r\.json$')" ] && pass || fail "stray files: $(ls -A "$WORK/o")"
+  [ $rc -eq 0 ] && pass || fail "pyramid7 exited $rc, expected 0: $(cat "$WORK/err7")"
+  grep -q "pillowed for their valence" "$WORK/err7" && pass || fail "no pillow note: $(cat "$WORK/err7")"
+  [ -s "$WORK/o7/p7.msh" ] && pass || fail "no mesh written"
 else
   echo "skip: ../shared/models/paper/pyramid7.step absent"
+fi
+
+# A slot thinner than the cell cannot be embedded: exit 1, the diagnostics name the entities, no mesh written.
+CSHAPE="$SHARED/models/paper/cshape.step"
+if [ -f "$CSHAPE" ]; then
+  "$HEXEMBED" mesh "$CSHAPE" --cells 6 -o "$WORK/o/cs.msh" 2>"$WORK/errcs"
+  rc=$?
+  [ $rc -eq 1 ] && pass || fail "cshape at 6 cells exited $rc, expected 1"
+  grep -q -E "(surface|curve|vertex|volume) [0-9]*: " "$WORK/errcs" && pass || fail "no entity diagnostic: $(cat "$WORK/errcs")"
+  [ ! -e "$WORK/o/cs.msh" ] && pass || fail "a failed mesh was written"
+  [ -z "$(ls -A "$WORK/o" | grep -v -E '^(a|b|c)\.(msh|vtu|exo|inp)$|^r\.json$')" ] && pass || fail "stray files: $(ls -A "$WORK/o")"
+else
+  echo "skip: ../shared/models/paper/cshape.step absent"
 fi
 finish

@@ -35,6 +35,6 @@ TEST_P(FinalPaperModel, PassesHexcheckWithCompletionThresholds) {
 
 INSTANTIATE_TEST_SUITE_P(Paper, FinalPaperModel,
                          ::testing::Values("block_chamfer", "box_tilted", "cshape", "cylinder", "lbracket_fillet",
-                                           "plate_holes", "pyramid4", "pyramid5", "pyramid6", "sphere", "torus"));
+                                           "plate_holes", "pyramid4", "pyramid5", "pyramid6", "pyramid7", "sphere", "torus"));
 
 }  // namespace

@@ -361,8 +361,9 @@ std::vector<Hex> cap(std::uint8_t ends, int f, const std::array<std::array<std::
 }
 
 /// The COMPOSITE template for split ends `ends`: the core hex and the six caps.
-std::vector<Hex> composite(std::uint8_t ends, const std::array<std::vector<Hex>, 4>& canonical) {
-  const auto core = core_box(ends);
+/// A core hex `core` and, between each face and the core, the cap that split ends `ends` ask for.
+std::vector<Hex> cored(std::uint8_t ends, const std::array<std::array<std::int64_t, 2>, 3>& core,
+                       const std::array<std::vector<Hex>, 4>& canonical) {
   std::vector<Hex> out(1);
   for (int i = 0; i < 8; ++i)
     for (int k = 0; k < 3; ++k) out[0][i][k] = static_cast<std::int16_t>(core[k][kVtkCorner[i] >> k & 1]);
@@ -371,6 +372,17 @@ std::vector<Hex> composite(std::uint8_t ends, const std::array<std::vector<Hex>,
     out.insert(out.end(), c.begin(), c.end());
   }
   return out;
+}
+
+std::vector<Hex> composite(std::uint8_t ends, const std::array<std::vector<Hex>, 4>& canonical) {
+  return cored(ends, core_box(ends), canonical);
+}
+
+/// The PILLOW template: the core [1/4, 3/4]^3 and six whole caps (one hex per face).
+std::vector<Hex> pillow(const std::array<std::vector<Hex>, 4>& canonical) {
+  std::array<std::array<std::int64_t, 2>, 3> core{};
+  for (auto& c : core) c = {kU / 4, 3 * kU / 4};
+  return cored(0, core, canonical);
 }
 
 /// The pattern of a mark byte (see the header for the rules); composites get their index only.
@@ -405,6 +417,8 @@ int code_of(const Tables& t, LeafPattern p) {
       return 19 + p.index;
     case TemplateKind::Composite:
       return 43 + t.composite_ordinal[static_cast<std::uint8_t>(p.index)];
+    case TemplateKind::Pillow:
+      return kNumLeafPatterns - 1;
   }
   return 0;
 }
@@ -435,6 +449,7 @@ Tables build_tables() {
   for (int c = 0; c < 8; ++c)
     for (int a = 0; a < 3; ++a) fill(x, 19 + 3 * c + a, mapped(canonical[2], corner_symmetry(c, a)));
   for (std::size_t i = 0; i < ends.size(); ++i) fill(x, 43 + static_cast<int>(i), composite(ends[i], canonical));
+  fill(x, kNumLeafPatterns - 1, pillow(canonical));
   return x;
 }
 
@@ -452,6 +467,7 @@ LeafPattern LeafPattern::from_code(std::uint8_t code) {
   if (code < 13) return {TemplateKind::Edge, static_cast<std::int16_t>(code - 1)};
   if (code < 19) return {TemplateKind::Face, static_cast<std::int16_t>(code - 13)};
   if (code < 43) return {TemplateKind::Corner, static_cast<std::int16_t>(code - 19)};
+  if (code == kNumLeafPatterns - 1) return {TemplateKind::Pillow, -1};
   return {TemplateKind::Composite, static_cast<std::int16_t>(tables().composite_marks[code - 43])};
 }
 

@@ -25,6 +25,9 @@
 ///     leaf and, between each face and the core, a cap (the Regular, EDGE, CORNER or FACE template
 ///     that the face's pattern asks for, mapped trilinearly onto the frustum between face and core);
 ///   - all twelve (all 8 corners marked) is invalid: the tree refines that leaf (convexification).
+/// A leaf without split edges may instead take the PILLOW template (7 hexes: a core hex [1/4, 3/4]^3
+/// and one hex between each face and the core), which keeps its faces whole and adds one edge at each
+/// of its corners, to the core's corner (valence enrichment: docs/enrichment.md, "Valence enrichment").
 ///
 /// Leaf-local numbering (used by the marks and the patterns):
 ///   corner b = dx + 2 dy + 4 dz (dx, dy, dz in {0, 1}); bit b of a mark byte;
@@ -50,19 +53,21 @@ inline constexpr int kTemplateUnits = 1152;
 using TemplatePoint = std::array<std::int16_t, 3>;
 
 /// The templates. Regular: the leaf itself; Edge: 1 -> 5; Face: 1 -> 13; Corner: 1 -> 9 (two split
-/// edges meeting at a corner); Composite: a core hex and six caps (all other valid patterns).
-enum class TemplateKind : std::uint8_t { Regular = 0, Edge = 1, Face = 2, Corner = 3, Composite = 4 };
+/// edges meeting at a corner); Composite: a core hex and six caps (all other valid patterns);
+/// Pillow: 1 -> 7, a leaf without split edges pillowed for valence (chosen by the tree, not by marks).
+enum class TemplateKind : std::uint8_t { Regular = 0, Edge = 1, Face = 2, Corner = 3, Composite = 4, Pillow = 5 };
 
 /// The template a leaf takes and where: `index` is the split local edge (0..11) for Edge, the split
 /// local face (0..5) for Face, 3 c + a for Corner (the split edges meet at local corner c, on the
 /// face through c normal to axis a), the marks that end a split edge (a byte) for Composite, -1 for
-/// Regular.
+/// Regular and Pillow.
 struct LeafPattern {
   TemplateKind kind = TemplateKind::Regular;
   std::int16_t index = -1;
 
   /// A dense code in [0, kNumLeafPatterns): 0 Regular, 1 + edge for Edge, 13 + face for Face,
-  /// 19 + 3 c + a for Corner, then the Composite patterns in increasing order of their byte.
+  /// 19 + 3 c + a for Corner, then the Composite patterns in increasing order of their byte, then
+  /// Pillow (kNumLeafPatterns - 1).
   [[nodiscard]] std::uint8_t code() const;
   [[nodiscard]] static LeafPattern from_code(std::uint8_t code);
   friend bool operator==(const LeafPattern&, const LeafPattern&) = default;
@@ -71,10 +76,11 @@ struct LeafPattern {
 /// Sets of split edges templated by a Composite: every set that a mark byte can make, except none,
 /// one edge, one face's four, two at a corner and all twelve.
 inline constexpr int kNumCompositePatterns = 122;
-/// Number of distinct leaf patterns (1 regular + 12 edge + 6 face + 24 corner + the composites).
-inline constexpr int kNumLeafPatterns = 43 + kNumCompositePatterns;
+/// Number of distinct leaf patterns (1 regular + 12 edge + 6 face + 24 corner + the composites +
+/// the pillow).
+inline constexpr int kNumLeafPatterns = 44 + kNumCompositePatterns;
 
-/// Hexes the template of `pattern` makes: 1, 5, 13, 9, or 23 to 67 for a Composite.
+/// Hexes the template of `pattern` makes: 1, 5, 13, 9, 23 to 67 for a Composite, 7 for Pillow.
 int template_hex_count(LeafPattern pattern);
 
 /// The pattern of a leaf with corner marks `marks` (bit b = corner b marked), or nothing when all

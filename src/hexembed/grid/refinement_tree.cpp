@@ -47,6 +47,9 @@ void validate(std::span<const RefineRequest> requests, const AdaptiveGridOptions
     if (!(r.size > 0.0))
       throw InvalidInput(fmt::format("adaptive grid: refinement request {} has size {} (must be positive)", i, r.size));
   }
+  for (std::size_t i = 0; i < o.pillow_points.size(); ++i)
+    if (!o.pillow_points[i].allFinite())
+      throw InvalidInput(fmt::format("adaptive grid: pillow point {} has a non-finite coordinate", i));
 }
 
 /// The 26 neighbour offsets of a cell, and for each the corners of the neighbour it shares with the
@@ -120,6 +123,8 @@ class RefinementTreeBuilder {
   [[nodiscard]] Violations coarse_neighbours(std::span<const std::int32_t> refined) const;
   void compute_marks();
   void settle();
+  /// Valence enrichment: the regular leaves around each pillow point's node take the PILLOW template.
+  void pillow();
   void finish();
   [[noreturn]] void too_many() const;
   [[nodiscard]] bool in_domain(int level, const Int3& c) const {
@@ -391,7 +396,43 @@ void RefinementTreeBuilder::run(std::span<const RefineRequest> requests) {
   refine_requests(requests);
   report_progress(o_.progress, kStage, 0.1);
   settle();
+  pillow();
   finish();
+}
+
+void RefinementTreeBuilder::pillow() {
+  const Grid& g = t_.base_;
+  for (const Vec3& p : o_.pillow_points) {
+    // The leaf containing p, on the deepest level: its level is where the node is.
+    const Vec3 u = (p - g.origin()) / g.spacing();
+    bool outside = false;
+    for (int a = 0; a < 3; ++a) outside = outside || !(u[a] >= 0.0 && u[a] <= static_cast<double>(g.cells()[a]));
+    if (outside) continue;
+    const double deep = static_cast<double>(RefinementTree::pow3(kMaxRefinementLevel));
+    Int3 c;
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(u[a] * deep)), 0,
+                                      t_.extent(kMaxRefinementLevel, a) - 1);
+    const int level = t_.level(t_.find(kMaxRefinementLevel, c));
+    // The leaf corner nearest p on that level, and the leaves of that level around it.
+    const double scale = static_cast<double>(RefinementTree::pow3(level));
+    Int3 k;
+    for (int a = 0; a < 3; ++a) k[a] = static_cast<std::int64_t>(std::llround(u[a] * scale));
+    for (int d = 0; d < 8; ++d) {
+      Int3 q;
+      bool inside = true;
+      for (int a = 0; a < 3; ++a) {
+        q[a] = k[a] - ((d >> a) & 1);
+        inside = inside && q[a] >= 0 && q[a] < t_.extent(level, a);
+      }
+      if (!inside) continue;
+      const std::int32_t t = t_.find(level, q);
+      if (t_.child_[t] >= 0 || t_.level_[t] != level) continue;
+      if (t_.pattern(t).kind == TemplateKind::Regular) t_.pillowed_.push_back(t);
+    }
+  }
+  std::sort(t_.pillowed_.begin(), t_.pillowed_.end());
+  t_.pillowed_.erase(std::unique(t_.pillowed_.begin(), t_.pillowed_.end()), t_.pillowed_.end());
 }
 
 RefinementTree RefinementTree::build(const Grid& base, std::span<const RefineRequest> requests,
@@ -404,6 +445,8 @@ RefinementTree RefinementTree::build(const Grid& base, std::span<const RefineReq
 }
 
 LeafPattern RefinementTree::pattern(std::int32_t t) const {
+  if (!pillowed_.empty() && std::binary_search(pillowed_.begin(), pillowed_.end(), t))
+    return {TemplateKind::Pillow, -1};
   const auto p = classify_marks(marks_[t]);
   return p ? *p : LeafPattern{};
 }

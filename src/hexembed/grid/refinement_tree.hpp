@@ -45,6 +45,12 @@ struct AdaptiveGridOptions {
   /// Upper limit on the hexes (ResourceError beyond it, checked before anything large is
   /// allocated); the tree itself stops at that many leaves. In [1, kMaxAdaptiveCells].
   std::int64_t max_cells = 50'000'000;
+  /// Valence enrichment (docs/enrichment.md, "Valence enrichment"): points (grid space, model units)
+  /// whose nearest node needs more edges than a grid node has. The leaves around the leaf corner
+  /// nearest each point, on the level of the leaf containing it, take the PILLOW template where
+  /// they have no split edge (refinement_templates.hpp); each adds one edge at that node. Points
+  /// outside the domain are ignored. Finite coordinates.
+  std::vector<Vec3> pillow_points;
   ProgressFn progress;
 };
 
@@ -82,8 +88,10 @@ class RefinementTree {
   [[nodiscard]] std::int32_t first_child(std::int32_t t) const { return child_[t]; }
   /// A leaf's corner marks (bit b = local corner b is a corner of a refined cell of its level).
   [[nodiscard]] std::uint8_t marks(std::int32_t t) const { return marks_[t]; }
-  /// A leaf's template (valid for every leaf of a built tree).
+  /// A leaf's template (valid for every leaf of a built tree): from its marks, or Pillow.
   [[nodiscard]] LeafPattern pattern(std::int32_t t) const;
+  /// The leaves that take the PILLOW template (AdaptiveGridOptions::pillow_points), sorted.
+  [[nodiscard]] const std::vector<std::int32_t>& pillowed() const { return pillowed_; }
 
   /// The deepest tree cell of level <= `level` that contains the level-`level` cell `c` (which must
   /// lie in the domain: 0 <= c[a] < cells[a] * 3^level).
@@ -110,6 +118,7 @@ class RefinementTree {
   std::vector<std::uint8_t> level_;
   std::vector<Int3> coord_;
   std::vector<std::uint8_t> marks_;
+  std::vector<std::int32_t> pillowed_;
   std::int64_t num_leaves_ = 0;
   std::int64_t num_hexes_ = 0;
   int deepest_ = 0;

@@ -45,6 +45,7 @@ EmbedReport embed_adaptive(const MeshRun& run, const Enrichment& en, const Grid&
                            Embedding& embedding) {
   EnrichOptions eo;
   eo.grid = en.grid;
+  for (const Vec3& p : en.pillow_points) eo.grid.pillow_points.push_back(base.transform().to_grid(p));
   eo.max_rounds = en.rounds;
   eo.progress = run.hook();
   EnrichedEmbedding e = embed_enriched(run.query(), base, requests_from_size_field(en.field, base, en.min_size), eo);

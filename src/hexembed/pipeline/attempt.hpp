@@ -31,6 +31,8 @@ struct Enrichment {
   SizeField field;           ///< the model's size field (model units)
   double min_size = 0.0;     ///< no cell smaller than this (model units)
   AdaptiveGridOptions grid;  ///< levels, grading, hex limit
+  /// Valence enrichment: vertices (model units) whose nodes the grid pillows (grid_plan.hpp).
+  std::vector<Vec3> pillow_points;
   int rounds = 3;            ///< refine-and-embed-again rounds
 };
 

@@ -27,6 +27,20 @@ std::vector<Vec3> vertex_points(const BRep& brep) {
 
 }  // namespace
 
+std::vector<Vec3> valence_points(const BRep& brep) {
+  std::vector<Vec3> out;
+  for (VertexId v = 0; v < brep.num_vertices(); ++v) {
+    const Vertex& vx = brep.vertices[static_cast<std::size_t>(v)];
+    bool boundary = false;
+    for (CurveId c : vx.curves)
+      for (SurfaceId s : brep.curves[static_cast<std::size_t>(c)].surfaces)
+        boundary = boundary || brep.surfaces[static_cast<std::size_t>(s)].outer == kNone;
+    const std::size_t volumes = vx.stars.size() + (boundary ? 1 : 0);
+    if (vertex_valence(brep, v) > 6 || volumes > 8) out.push_back(brep.vertex_point(v));
+  }
+  return out;
+}
+
 bool wants_enrichment(const MeshOptions& o, const BRepStats& stats, const std::optional<ResolutionChoice>& resolution) {
   if (o.method != MeshMethod::Embed) return false;
   if (o.cell_size > 0 || o.cells > 0) return o.min_cell_size > 0;
@@ -131,6 +145,8 @@ AdaptivePlan plan_adaptive_grid(const BRepQuery& query, const BRepStats& stats, 
   so.progress = run_hook(o);
   plan.field = measure_size_field(query.brep(), query, so);
   plan.finest_wanted = std::max(so.min_size, summarize(plan.field).smallest);
+  const bool user_resolution = (o.cell_size > 0 || o.cells > 0) && o.min_cell_size <= 0;
+  if (user_resolution) plan.finest_wanted = candidates.front();  // pillows only
   // Step 3: each base cell descends as far as the budget allows; the one reaching the smallest cell
   // wins, the finer base on a tie. A base reaching what the field wants ends the search.
   bool chosen = false;
@@ -168,9 +184,25 @@ GridPlan plan_grid(const BRepQuery& query, const BRepStats& stats, const MeshOpt
   if (!o.centre_grid) plan.first.plane_points = vertex_points(brep);
   plan.first.cell_size = plan.uniform ? plan.uniform->cell_size : o.cell_size;
   plan.first.cells = o.cells;
-  // Step 3: enrichment, on the adaptive grid's base cell.
+  // Step 3: enrichment, on the adaptive grid's base cell; valence enrichment alone keeps the
+  // uniform resolution and refines nothing.
+  const std::vector<Vec3> pillows = o.method == MeshMethod::Embed ? valence_points(brep) : std::vector<Vec3>{};
+  if (!pillows.empty() && !plan.first.plane_points.empty()) {
+    // Each such vertex weighs more than all the others together in the choice of the planes.
+    std::vector<Vec3> weighted;
+    for (const Vec3& p : pillows) weighted.insert(weighted.end(), brep.vertices.size() + 1, p);
+    weighted.insert(weighted.end(), plan.first.plane_points.begin(), plan.first.plane_points.end());
+    plan.first.plane_points = std::move(weighted);
+  }
   if (wants_enrichment(o, stats, plan.uniform)) {
     plan.adaptive = plan_adaptive_grid(query, stats, o, input, plan.first);
+  } else if (!pillows.empty()) {
+    MeshOptions at_uniform = o;
+    if (plan.uniform) at_uniform.cell_size = plan.uniform->cell_size;
+    plan.adaptive = plan_adaptive_grid(query, stats, at_uniform, input, plan.first);
+  }
+  if (plan.adaptive) {
+    plan.adaptive->pillow_points = pillows;
     plan.first.cells = 0;
     plan.first.cell_size = plan.adaptive->base_cell;
   }

@@ -35,7 +35,14 @@ struct AdaptivePlan {
   /// Hexes of a uniform grid capturing the same features: the model's volume over the finest cell's.
   double uniform_hexes = 0.0;
   SizeField field;  ///< the size field (model units), clamped to [deepest level, base cell]
+  /// Valence enrichment: the vertices (model units) whose node the grid pillows (`valence_points`).
+  std::vector<Vec3> pillow_points;
 };
+
+/// The vertices whose node needs valence enrichment (docs/enrichment.md, "Valence enrichment"):
+/// more than 6 curve ends (a grid node has 6 edges) or more volumes than a node's 8 octants hold (8,
+/// or 7 and the outside). Model units, vertex order.
+std::vector<Vec3> valence_points(const BRep& brep);
 
 /// The options of the adaptive grids of a run (`max_refinement_levels`, the hook).
 AdaptiveGridOptions adaptive_grid_options(const MeshOptions& options, const ProgressFn& hook = {});
@@ -48,7 +55,8 @@ AdaptiveGridOptions adaptive_grid_options(const MeshOptions& options, const Prog
 double estimated_hexes(const BRepQuery& query, const Grid& base, const std::vector<RefineRequest>& requests,
                        const AdaptiveGridOptions& options);
 
-/// Plans the adaptive grid. The candidate base cells start at the one that puts a third of the
+/// Plans the adaptive grid (`pillow_points` set by the caller). With a user cell size or cells and
+/// no `min_cell_size` nothing is refined (the grid only pillows). Otherwise the candidate base cells start at the one that puts a third of the
 /// budget in the model and at most a budget of cells in the model's box (every cell of an adaptive
 /// grid is stored, outside ones too), within the feature rule, and grow by sqrt(3) up to 20 cells
 /// along the longest side; `cell_size`, `cells` or `max_cell_size` set the only candidate. The size
@@ -73,7 +81,10 @@ struct GridPlan {
 };
 
 /// The plan for `options` on the model of `query` (`stats` its `measure_brep`, `input` its
-/// `grid_input`): the uniform resolution, `wants_enrichment`, and then `plan_adaptive_grid`.
+/// `grid_input`): the uniform resolution, `wants_enrichment`, and then `plan_adaptive_grid`. A
+/// model with `valence_points` always takes the adaptive grid (with the embedding method), on the
+/// uniform resolution's cell when only the valence asks for it; placement 0's planes then pass
+/// through those vertices first (so that each lies on the node its leaves pillow).
 /// Throws what plan_adaptive_grid throws.
 GridPlan plan_grid(const BRepQuery& query, const BRepStats& stats, const MeshOptions& options, const GridInput& input);
 

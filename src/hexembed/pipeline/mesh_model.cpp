@@ -27,11 +27,17 @@ Enrichment enrichment_of(MeshRun& run, AdaptivePlan plan) {
            fmt::format("adaptive grid: base cell {:.4g}, refined where the features want smaller cells down to {:.4g} "
                        "(the finest they ask for: {:.4g}), about {} hexes (budget {})",
                        plan.base_cell, plan.smallest_cell, plan.finest_wanted,
-                       static_cast<std::int64_t>(plan.estimated_hexes), o.hex_budget));
+                       static_cast<std::int64_t>(plan.estimated_hexes), o.hex_budget) +
+               (plan.pillow_points.empty()
+                    ? std::string()
+                    : fmt::format("; the nodes of {} vertices pillowed for their valence (more curves or volumes than "
+                                  "a grid node holds)",
+                                  plan.pillow_points.size())));
   Enrichment en;
   en.field = std::move(plan.field);
   en.min_size = plan.smallest_cell;
   en.grid = adaptive_grid_options(o, run.hook());
+  en.pillow_points = std::move(plan.pillow_points);
   en.rounds = o.refinement_rounds;
   return en;
 }

@@ -275,6 +275,49 @@ TEST(AdaptiveGrid, OneRequestInTheMiddle) {
   EXPECT_EQ(count_adaptive_cells(kBase, {&r, 1}, o), g.num_cells());
 }
 
+/// The node of `g` at `p` (which must be one).
+GridIndex node_at(const AdaptiveGrid& g, const Vec3& p) {
+  GridIndex best = 0;
+  for (GridIndex n = 0; n < g.num_nodes(); ++n)
+    if ((g.node_position(n) - p).norm() < (g.node_position(best) - p).norm()) best = n;
+  EXPECT_LT((g.node_position(best) - p).norm(), 1e-12);
+  return best;
+}
+
+TEST(AdaptiveGrid, PillowedLeavesGiveTheirNodeADiagonalEdgeEach) {
+  // Valence enrichment: a point on an interior node of the base grid, one on a node of the domain's
+  // boundary (4 leaves around it), one outside (ignored).
+  const Vec3 interior = kBase.origin() + 0.5 * Vec3(2, 2, 1);
+  const Vec3 boundary = kBase.origin() + 0.5 * Vec3(0, 2, 1);
+  AdaptiveGridOptions o;
+  o.pillow_points = {interior + Vec3(0.1, -0.05, 0.02), boundary, Vec3(100, 100, 100)};
+  const AdaptiveGrid g = AdaptiveGrid::build(kBase, {}, o);
+  check_complex(g, "pillows");
+  std::map<Kind, int> count;
+  for (GridIndex c = 0; c < g.num_cells(); ++c) ++count[g.cell_kind(c)];
+  EXPECT_EQ(count[Kind::PillowTemplate], 7 * (8 + 4)) << "8 leaves at the interior node, 4 at the boundary one";
+  EXPECT_EQ(count[Kind::Regular], kBase.num_cells() - 12);
+  EXPECT_EQ(g.node_edges(node_at(g, interior)).size(), 6u + 8u) << "6 grid edges and a diagonal per pillowed leaf";
+  EXPECT_EQ(g.node_cells(node_at(g, interior)).size(), 8u * 3u) << "3 face hexes of each pillowed leaf";
+  EXPECT_EQ(g.node_edges(node_at(g, boundary)).size(), 5u + 4u);
+  EXPECT_EQ(count_adaptive_cells(kBase, {}, o), g.num_cells());
+}
+
+TEST(AdaptiveGrid, APillowOnARefinedNodeStaysConforming) {
+  const RefineRequest r{Vec3(1.2, -0.3, 2.6), Vec3(1.4, -0.1, 2.8), 0.5 / 9.0};
+  AdaptiveGridOptions o;
+  o.grading_cells = 1.0;
+  const AdaptiveGrid plain = AdaptiveGrid::build(kBase, {&r, 1}, o);
+  // The deepest node nearest the request's centre.
+  const Vec3 centre = 0.5 * (r.lo + r.hi);
+  const GridIndex n0 = plain.nearest_node(centre);
+  o.pillow_points = {plain.node_position(n0)};
+  const AdaptiveGrid g = AdaptiveGrid::build(kBase, {&r, 1}, o);
+  check_complex(g, "pillow on a refined node");
+  const GridIndex n = node_at(g, plain.node_position(n0));
+  EXPECT_EQ(g.node_edges(n).size(), plain.node_edges(n0).size() + 8u);
+}
+
 TEST(AdaptiveGrid, ConcaveMultiLevelAndBoundaryRequests) {
   // An L of two boxes, a three-level request, one on the domain's minimum corner and one along its
   // maximum x face.

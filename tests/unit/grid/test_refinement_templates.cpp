@@ -220,6 +220,9 @@ TEST(RefinementTemplates, CodesRoundTrip) {
         EXPECT_LE(n, 67);
         composite_ends.insert(p.index);
         break;
+      case TemplateKind::Pillow:
+        EXPECT_EQ(n, 7) << "a core and one hex per face";
+        break;
     }
   }
   EXPECT_EQ(static_cast<int>(composite_ends.size()), kNumCompositePatterns);
@@ -323,7 +326,8 @@ TEST(RefinementTemplates, MinimumScaledJacobianPerKind) {
   // Measured (Verdict's corners + centre): EDGE 0.4264 (= 1/sqrt(11/2), at the corners of H2/H3
   // against the far face), FACE 4/13 = 0.3077 (the corner hexes of the two sweeps), CORNER 0.2365
   // (the mapped EDGE's hex at the far end of the second edge), COMPOSITE 0.2127 (the concave corner
-  // and one placement of the concave edge); every template is at least 0.2.
+  // and one placement of the concave edge), PILLOW 1/sqrt(3) (the face hexes, at every corner);
+  // every template is at least 0.2.
   std::map<TemplateKind, double> worst;
   for (const LeafPattern& p : all_patterns()) {
     const LeafTemplate& t = leaf_template(p);
@@ -333,14 +337,17 @@ TEST(RefinementTemplates, MinimumScaledJacobianPerKind) {
     EXPECT_GE(m, 0.2) << "pattern " << int(p.code());
     worst[p.kind] = worst.count(p.kind) ? std::min(worst[p.kind], m) : m;
   }
-  std::printf("template minimum scaled Jacobian: regular %.4f, edge %.4f, face %.4f, corner %.4f, composite %.4f\n",
-              worst[TemplateKind::Regular], worst[TemplateKind::Edge], worst[TemplateKind::Face],
-              worst[TemplateKind::Corner], worst[TemplateKind::Composite]);
+  std::printf(
+      "template minimum scaled Jacobian: regular %.4f, edge %.4f, face %.4f, corner %.4f, composite %.4f, pillow "
+      "%.4f\n",
+      worst[TemplateKind::Regular], worst[TemplateKind::Edge], worst[TemplateKind::Face], worst[TemplateKind::Corner],
+      worst[TemplateKind::Composite], worst[TemplateKind::Pillow]);
   EXPECT_NEAR(worst[TemplateKind::Regular], 1.0, 1e-12);
   EXPECT_NEAR(worst[TemplateKind::Edge], 1.0 / std::sqrt(5.5), 1e-9);
   EXPECT_NEAR(worst[TemplateKind::Face], 4.0 / 13.0, 1e-9);
   EXPECT_NEAR(worst[TemplateKind::Corner], 0.2365, 1e-4);
   EXPECT_NEAR(worst[TemplateKind::Composite], 0.2127, 1e-4);
+  EXPECT_NEAR(worst[TemplateKind::Pillow], 1.0 / std::sqrt(3.0), 1e-9);
 }
 
 TEST(RefinementTemplates, CompositeClassesHexesAndMinimumScaledJacobian) {

@@ -91,22 +91,44 @@ TEST(MeshModel, FromAFileItImportsFirstAndNamesTheInput) {
   expect_error<IOError>([&] { mesh_model(dir / "none.step", with_cells(12)); }, {"none.step", "no such file"});
 }
 
-TEST(MeshModel, AValence7VertexIsDiagnosedByEntityAndNoMeshSucceeds) {
+TEST(MeshModel, AValence7VertexIsPillowedAndTheMeshIsEquivalent) {
+  // Valence enrichment (docs/enrichment.md): the apex's node gets the diagonal edges of the pillowed
+  // leaves around it, so that 7 curves pair with 7 of its edges.
   const BRep b = generate_model("pyramid7");
-  const MeshResult r = mesh_model(b, with_cells(20));
+  const MeshResult r = mesh_model(b, with_cells(20, MeshStage::Base));
+  ASSERT_TRUE(r.ok) << (r.diagnostics.empty() ? "" : r.diagnostics.front().reason);
+  ASSERT_NE(r.adaptive, nullptr) << "pillows need the adaptive grid";
+  EXPECT_DOUBLE_EQ(r.smallest_cell, r.grid.spacing()) << "a user resolution: nothing refined";
+  expect_entity_counts(r, b);
+  const auto note = std::find_if(r.notes.begin(), r.notes.end(),
+                                 [](const MeshNote& n) { return n.text.find("pillowed") != std::string::npos; });
+  EXPECT_NE(note, r.notes.end()) << "the run says which nodes it pillowed";
+  // The apex's node: 7 curve edges of the mesh end there.
+  Index apex = kNone;
+  for (VertexId v = 0; v < b.num_vertices(); ++v)
+    if (vertex_valence(b, v) == 7) apex = v;
+  ASSERT_NE(apex, kNone);
+  const Index node = r.mesh.vertex_node.at(static_cast<std::size_t>(apex));
+  int ends = 0;
+  for (const auto& e : r.mesh.lines) ends += (e[0] == node) + (e[1] == node);
+  EXPECT_EQ(ends, 7);
+  // And the final stage on it.
+  const MeshResult f = mesh_model(b, with_cells(20));
+  EXPECT_TRUE(f.ok);
+  EXPECT_EQ(f.quality.inverted, 0);
+}
+
+TEST(MeshModel, AFailedEmbeddingIsDiagnosedByEntityAndNotCompleted) {
+  const BRep b = generate_model("cshape");  // its slot is thinner than a cell at 6 cells
+  const MeshResult r = mesh_model(b, with_cells(6));
   EXPECT_FALSE(r.ok);
   EXPECT_FALSE(r.completion) << "a failed embedding is not completed";
-  const auto valence = std::find_if(r.diagnostics.begin(), r.diagnostics.end(),
-                                    [](const EntityDiagnostic& d) { return d.kind == "valence"; });
-  ASSERT_NE(valence, r.diagnostics.end());
-  EXPECT_EQ(valence->entity.dim, Dim::Vertex);
-  EXPECT_EQ(vertex_valence(b, valence->entity.id), 7);
-  EXPECT_LT((valence->where - b.vertex_point(valence->entity.id)).norm(), 1e-9);
-  EXPECT_NE(valence->reason.find('7'), std::string::npos) << valence->reason;
-  // Hopeless on every placement: one attempt only, and no note of trying another.
-  const std::vector<std::string> stages = stage_names(r);
-  EXPECT_EQ(std::count(stages.begin(), stages.end(), "embed"), 1);
-  EXPECT_TRUE(r.notes.empty());
+  ASSERT_FALSE(r.diagnostics.empty());
+  for (const EntityDiagnostic& d : r.diagnostics) {
+    EXPECT_FALSE(d.kind.empty());
+    EXPECT_FALSE(d.reason.empty());
+    EXPECT_TRUE(d.where.allFinite());
+  }
 }
 
 TEST(MeshModel, HexesLeftInvertedAreReportedRegionByRegion) {

@@ -54,8 +54,8 @@ TEST(ReportFigures, DescribeAFinalMeshAsItIs) {
 }
 
 TEST(ReportFigures, NameEachDiagnosticWithItsPlaceAndSize) {
-  const BRep b = generate_model("pyramid7");
-  const MeshOptions o = cells(20, MeshStage::Base);
+  const BRep b = generate_model("cshape");  // its slot leaks at 6 cells
+  const MeshOptions o = cells(6, MeshStage::Base);
   const MeshResult r = mesh_model(b, o);
   const nlohmann::json j = report_figures(b, o, r);
   ASSERT_EQ(j["diagnostics"].size(), r.diagnostics.size());
