@@ -88,6 +88,11 @@ const std::vector<Keyword>& mesh_keywords() {
       field<double>("deflection", &MeshOptions::deflection,
                     "CAD tessellation chordal deflection (model units); None: a tenth of a cell", 0.0),
       field<std::int64_t>("cell_budget", &MeshOptions::cell_budget, "most cells the automatic resolution may choose"),
+      field<double>("min_cell_size", &MeshOptions::min_cell_size,
+                    "adaptive grid: smallest cell (model units); None: what the features want within hex_budget", 0.0),
+      field<double>("max_cell_size", &MeshOptions::max_cell_size,
+                    "adaptive grid: largest (base) cell (model units); None: from hex_budget", 0.0),
+      field<std::int64_t>("hex_budget", &MeshOptions::hex_budget, "adaptive grid: most hexes in the base mesh"),
   };
   return keywords;
 }
