@@ -154,18 +154,6 @@ bool triangle_meets_open_cell(const std::array<Vec3, 3>& tri, const Int3& c) {
 using VolumePair = std::pair<VolumeId, VolumeId>;
 VolumePair make_pair_sorted(VolumeId a, VolumeId b) { return a < b ? VolumePair{a, b} : VolumePair{b, a}; }
 
-/// The four edges bounding face `f` (edge ids).
-std::array<GridIndex, 4> face_edges(const Grid& grid, GridIndex f) {
-  const int a = Grid::axis_of(f), b = other1(a), d = other2(a);
-  const GridIndex n = Grid::base_node(f);
-  const Int3 c = grid.node_coord(n);
-  Int3 cb = c, cd = c;
-  cb[b] += 1;
-  cd[d] += 1;
-  return {Grid::edge_id(n, b), Grid::edge_id(n, d), Grid::edge_id(grid.node_id(cb), d),
-          Grid::edge_id(grid.node_id(cd), b)};
-}
-
 /// Nearest node of `candidates` (sorted grid node ids) to grid-space point `p` accepted by `ok`,
 /// searched in growing lattice shells around p; ties go to the lower id. kNoGrid when none.
 template <class Accept>
@@ -262,6 +250,32 @@ void classify_cells(const BRepQuery& query, const Grid& grid, std::vector<Volume
   });
 }
 
+void classify_cells(const BRepQuery& query, const BaseGrid& grid, std::vector<VolumeId>& out,
+                    const ProgressFn& progress) {
+  const AdaptiveGrid* a = grid.refined();
+  if (!a) {
+    classify_cells(query, grid.uniform(), out, progress);
+    return;
+  }
+  // Step 1: the base grid's cells by columns; a cell of level 0 is one of them.
+  std::vector<VolumeId> base;
+  classify_cells(query, grid.uniform(), base, progress);
+  const GridTransform& xf = grid.transform();
+  out.assign(static_cast<std::size_t>(grid.num_cells()), kNone);
+  // Step 2: the refined cells (level 1 and up, and the transition templates' hexes) one by one.
+  batched_parallel_for(
+      grid.num_cells(), kQueryChunk, progress, "in-out: refined cells", 0.0, 1.0,
+      [&](std::int64_t c0, std::int64_t c1) {
+        for (std::int64_t c = c0; c < c1; ++c) {
+          const Vec3 centre = grid.cell_center(c);
+          out[static_cast<std::size_t>(c)] =
+              a->cell_level(c) == 0 && a->cell_kind(c) == AdaptiveGrid::CellKind::Regular
+                  ? base[static_cast<std::size_t>(grid.uniform().cell_id(grid.uniform().containing_cell(centre)))]
+                  : query.locate(xf.to_model(centre));
+        }
+      });
+}
+
 void mark_intersected_cells(const BRep& brep, const Grid& grid, std::vector<std::uint8_t>& out,
                             const ProgressFn& progress) {
   out.assign(static_cast<std::size_t>(grid.num_cells()), 0);
@@ -321,7 +335,7 @@ void mark_intersected_cells(const BRep& brep, const Grid& grid, std::vector<std:
 
 EmbedReport embed_inout(const BRepQuery& query, Embedding& embedding, const InOutOptions& options) {
   const BRep& brep = query.brep();
-  const Grid& grid = embedding.grid();
+  const Grid& grid = embedding.grid().uniform();
   const GridTransform& xf = grid.transform();
   const ProgressFn& progress = options.progress;
   const auto& cells0 = embedding.cell_owners();
@@ -508,7 +522,7 @@ EmbedReport embed_inout(const BRepQuery& query, Embedding& embedding, const InOu
     edge_surface.reserve(4 * faces.size());
     for (std::size_t i = 0; i < faces.size(); ++i)
       if (face_surface[i] != kNone)
-        for (GridIndex e : face_edges(grid, faces[i])) edge_surface.emplace_back(e, face_surface[i]);
+        for (GridIndex e : embedding.grid().face_edges(faces[i])) edge_surface.emplace_back(e, face_surface[i]);
     std::sort(edge_surface.begin(), edge_surface.end());
     edge_surface.erase(std::unique(edge_surface.begin(), edge_surface.end()), edge_surface.end());
     struct FeatureEdge {

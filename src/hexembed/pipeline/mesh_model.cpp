@@ -5,7 +5,9 @@
 #include "hexembed/brep/query.hpp"
 #include "hexembed/cad/import.hpp"
 #include "hexembed/core/errors.hpp"
+#include "hexembed/embed/enrich.hpp"
 #include "hexembed/pipeline/attempt.hpp"
+#include "hexembed/pipeline/grid_plan.hpp"
 #include "hexembed/pipeline/placements.hpp"
 #include "hexembed/pipeline/report.hpp"
 
@@ -18,33 +20,26 @@ namespace hexembed {
 
 namespace {
 
-std::vector<Vec3> vertex_points(const BRep& brep) {
-  std::vector<Vec3> out;
-  out.reserve(brep.vertices.size());
-  for (VertexId v = 0; v < brep.num_vertices(); ++v) out.push_back(brep.vertex_point(v));
-  return out;
-}
-
-/// The cell size chosen from the model's features when the options give none (and its note).
-std::optional<ResolutionChoice> default_resolution(MeshRun& run, const BRepStats& stats) {
+/// The run's enrichment from the plan of grid_plan.hpp, and its note.
+Enrichment enrichment_of(MeshRun& run, AdaptivePlan plan) {
   const MeshOptions& o = run.options();
-  if (o.cell_size > 0 || o.cells > 0) return std::nullopt;
-  ResolutionOptions ro;
-  ro.cell_budget = o.cell_budget;
-  if (!o.align && !o.centre_grid) ro.plane_points = vertex_points(run.brep());  // the model frame is the grid's
-  ResolutionChoice choice = choose_resolution(stats, ro);
-  run.note(MeshNote::Kind::Resolution, choice.reason);
-  return choice;
-}
-
-/// Placement 0: planes through the vertices (unless centred), at the given or chosen resolution.
-GridOptions first_grid_options(const BRep& brep, const MeshOptions& o, const std::optional<ResolutionChoice>& chosen) {
-  GridOptions go;
-  go.align = o.align;
-  if (!o.centre_grid) go.plane_points = vertex_points(brep);
-  go.cell_size = chosen ? chosen->cell_size : o.cell_size;
-  go.cells = o.cells;
-  return go;
+  run.note(MeshNote::Kind::Resolution,
+           fmt::format("adaptive grid: base cell {:.4g}, refined where the features want smaller cells down to {:.4g} "
+                       "(the finest they ask for: {:.4g}), about {} hexes (budget {})",
+                       plan.base_cell, plan.smallest_cell, plan.finest_wanted,
+                       static_cast<std::int64_t>(plan.estimated_hexes), o.hex_budget) +
+               (plan.pillow_points.empty()
+                    ? std::string()
+                    : fmt::format("; the nodes of {} vertices pillowed for their valence (more curves or volumes than "
+                                  "a grid node holds)",
+                                  plan.pillow_points.size())));
+  Enrichment en;
+  en.field = std::move(plan.field);
+  en.min_size = plan.smallest_cell;
+  en.grid = adaptive_grid_options(o, run.hook());
+  en.pillow_points = std::move(plan.pillow_points);
+  en.rounds = o.refinement_rounds;
+  return en;
 }
 
 void check_placement(const MeshOptions& o, int count) {
@@ -84,6 +79,8 @@ MeshResult result_of(const BRep& brep, const BRepStats& stats, PlacementAttempt&
   MeshResult r;
   r.mesh = std::move(at.mesh);
   r.grid = at.grid;
+  r.adaptive = std::move(at.adaptive);
+  r.refinement_rounds = at.refinement_rounds;
   r.placement = at.placement;
   r.centred = at.centred;
   r.quality = std::move(at.quality);
@@ -106,10 +103,18 @@ MeshResult mesh_imported(const BRep& brep, const MeshOptions& options, RunReport
   // Step 2: the grid (resolution from the options, or chosen from the B-Rep's features).
   run.begin("grid");
   const BRepStats stats = measure_brep(brep, query);  // features: for the resolution and the warnings
-  const std::optional<ResolutionChoice> resolution = default_resolution(run, stats);
-  const GridOptions first = first_grid_options(brep, options, resolution);
-  check_placement(options, placement_count(first, options.method));
   const GridInput input = grid_input(brep);  // once for all placements
+  GridPlan plan = plan_grid(query, stats, options, input);
+  std::optional<ResolutionChoice> resolution = plan.uniform;
+  GridOptions first = plan.first;
+  const bool enrich = plan.adaptive.has_value();
+  if (resolution && !enrich) run.note(MeshNote::Kind::Resolution, resolution->reason);
+  if (enrich) run.set_enrichment(enrichment_of(run, std::move(*plan.adaptive)));
+  if (enrich && resolution) {
+    resolution->cell_size = first.cell_size;
+    resolution->reason = run.notes().back().text;
+  }
+  check_placement(options, placement_count(first, options.method));
   // The first placement's grid, made once: its attempt and the quarter-cell offset both use it.
   const Grid first_grid = make_grid(input.points, input.normals, first);
   const std::vector<GridOptions> placements = grid_placements(brep, first, first_grid, options.method);
@@ -117,12 +122,15 @@ MeshResult mesh_imported(const BRep& brep, const MeshOptions& options, RunReport
   // Steps 3-6 per placement. They are compared by the entities off their geometry only where the
   // cell resolves every feature: below that such entities are expected (features_below_cell names
   // them), and another placement trades some for others. Every placement has the first one's
-  // spacing, so its features below the cell are the result's.
-  const std::vector<FeatureSize> small = features_below(stats, first_grid.spacing());
+  // spacing, so its features below the cell are the result's (on an adaptive grid: those below its
+  // smallest cell).
+  const std::vector<FeatureSize> small =
+      features_below(stats, enrich ? run.enrichment()->min_size : first_grid.spacing());
   const bool compare_geometry = !run.baseline() && small.empty();
   PlacementAttempt chosen = choose_placement(run, input, placements, first_grid, compare_geometry);
 
   MeshResult result = result_of(brep, stats, std::move(chosen), small);
+  result.smallest_cell = enrich ? run.enrichment()->min_size : first_grid.spacing();
   result.resolution = resolution;
   result.notes = std::move(run.notes());
   result.report = std::move(report);
