@@ -15,7 +15,7 @@ set_target_properties(hexembed_umbrella PROPERTIES EXPORT_NAME hexembed)
 add_library(hexembed::hexembed ALIAS hexembed_umbrella)
 
 set(HEXEMBED_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hexembed)
-install(TARGETS hexembed_umbrella hexembed_occt hexembed_exodus EXPORT hexembed-targets)
+install(TARGETS hexembed_umbrella hexembed_occt hexembed_exodus hexembed_lbfgspp EXPORT hexembed-targets)
 install(EXPORT hexembed-targets NAMESPACE hexembed:: DESTINATION ${HEXEMBED_CMAKE_DIR} FILE hexembed-targets.cmake)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/hexembed-config.cmake.in
                               ${PROJECT_BINARY_DIR}/hexembed-config.cmake INSTALL_DESTINATION ${HEXEMBED_CMAKE_DIR})
