@@ -2,15 +2,26 @@
 //  - BM_ImportNistCtc01: ../shared/models/visible/nist_ctc_01_asme1_rd.stp (139 faces; goal < 3 s),
 //    skipped with a message when the shared corpus is absent;
 //  - BM_ImportGeneratedStep/<model>: a generated model written to a temporary STEP file, then imported;
-//  - BM_GenerateModel/<model>: the generated model without the STEP round trip.
+//  - BM_GenerateModel/<model>: the generated model without the STEP round trip;
+//  - BM_SelfIntersectionShareTorus1M: a torus of 10^6 triangles as a binary STL, imported (the
+//    self-intersection check included), then the check alone on the imported triangles; the counter
+//    `share` is the check's time over the rest of the import (goal: at most 0.05).
+#include "hexembed/brep/self_intersect.hpp"
 #include "hexembed/cad/generate.hpp"
 #include "hexembed/cad/import.hpp"
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -77,6 +88,59 @@ void BM_GenerateModel(benchmark::State& state) {
   add_counters(state, last);
 }
 BENCHMARK(BM_GenerateModel)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+/// A binary STL of a torus (radii 2 and 0.7) over an n x m grid of its angles: 2 n m triangles.
+void write_torus_stl(const fs::path& file, int n, int m) {
+  auto point = [&](int i, int j) {
+    const double u = 2.0 * std::numbers::pi * (i % n) / n, v = 2.0 * std::numbers::pi * (j % m) / m;
+    return std::array<float, 3>{static_cast<float>((2.0 + 0.7 * std::cos(v)) * std::cos(u)),
+                                static_cast<float>((2.0 + 0.7 * std::cos(v)) * std::sin(u)),
+                                static_cast<float>(0.7 * std::sin(v))};
+  };
+  std::string bytes(80, '\0');
+  const auto count = static_cast<std::uint32_t>(2 * n * m);
+  bytes.append(reinterpret_cast<const char*>(&count), 4);
+  auto facet = [&](const std::array<float, 3>& a, const std::array<float, 3>& b, const std::array<float, 3>& c) {
+    const float normal[3] = {0, 0, 0};
+    bytes.append(reinterpret_cast<const char*>(normal), 12);
+    for (const auto* p : {&a, &b, &c}) bytes.append(reinterpret_cast<const char*>(p->data()), 12);
+    bytes.append(2, '\0');
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      facet(point(i, j), point(i + 1, j), point(i + 1, j + 1));
+      facet(point(i, j), point(i + 1, j + 1), point(i, j + 1));
+    }
+  std::ofstream(file, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+void BM_SelfIntersectionShareTorus1M(benchmark::State& state) {
+  const fs::path file = fs::temp_directory_path() / ("hexembed_bench_" + std::to_string(::getpid()) + "_torus.stl");
+  write_torus_stl(file, 1000, 500);
+  double import_s = 0.0, check_s = 0.0;
+  hexembed::BRep last;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    last = hexembed::import_model(file);
+    const auto t1 = std::chrono::steady_clock::now();
+    std::vector<hexembed::Triangle> tris;
+    for (const auto& s : last.surfaces) tris.insert(tris.end(), s.triangles.begin(), s.triangles.end());
+    const auto t2 = std::chrono::steady_clock::now();
+    const hexembed::SelfIntersections r = hexembed::find_self_intersections(last.points, tris);
+    const auto t3 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(r.crossing_pairs);
+    import_s += std::chrono::duration<double>(t1 - t0).count();
+    check_s += std::chrono::duration<double>(t3 - t2).count();
+  }
+  add_counters(state, last);
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["import_s"] = import_s / n;
+  state.counters["check_s"] = check_s / n;
+  state.counters["share"] = check_s / std::max(1e-9, import_s - check_s);
+  std::error_code ec;
+  fs::remove(file, ec);
+}
+BENCHMARK(BM_SelfIntersectionShareTorus1M)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 

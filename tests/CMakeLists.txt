@@ -18,7 +18,7 @@ endfunction()
 
 hexembed_unit_tests(core)
 hexembed_unit_tests(brep)
-hexembed_unit_tests(cad hexembed_occt)
+hexembed_unit_tests(cad hexembed_occt hexembed::embed hexembed::mesh hexembed::complete hexembed::io)
 hexembed_unit_tests(grid)
 hexembed_unit_tests(embed hexembed::cad hexembed::mesh hexembed::verify)
 hexembed_unit_tests(mesh hexembed::cad)

@@ -27,6 +27,9 @@ std::string entity_str(const EntityRef& e) {
 int run_info(const InfoCommand& cmd, const CommonOptions& /*common*/) {
   ImportOptions io;
   io.feature_angle_deg = cmd.feature_angle;
+  io.self_intersections = SelfIntersectionPolicy::Report;
+  io.overlaps = cmd.overlaps == "subtract" ? OverlapPolicy::Subtract : OverlapPolicy::Error;
+  io.overlap_priority = cmd.overlap_priority;
   const BRep brep = import_model(cmd.input, io);
   const BRepQuery query(brep);
   const BRepStats stats = measure_brep(brep, query);
@@ -54,6 +57,17 @@ int run_info(const InfoCommand& cmd, const CommonOptions& /*common*/) {
                                       stats.smallest_feature.where.z()}},
                            {"between", {entity_str(stats.smallest_feature.a), entity_str(stats.smallest_feature.b)}}};
   j["largest_vertex_valence"] = {{"valence", stats.max_vertex_valence}, {"vertex", stats.max_valence_vertex}};
+  if (in.self_intersections >= 0) {
+    const Vec3& p = in.first_self_intersection;
+    j["self_intersections"] = {{"crossing_pairs", in.self_intersections}};
+    if (in.self_intersections > 0)
+      j["self_intersections"].update({{"first", {p.x(), p.y(), p.z()}}, {"where", in.self_intersection_place}});
+  }
+  std::vector<nlohmann::json> resolved;
+  for (const ResolvedOverlap& r : in.resolved_overlaps)
+    resolved.push_back(
+        {{"kept", r.kept}, {"cut", r.cut}, {"volume", r.volume}, {"where", {r.where.x(), r.where.y(), r.where.z()}}});
+  if (!resolved.empty()) j["resolved_overlaps"] = resolved;
   j["warnings"] = in.warnings;
   // Predicted embedding problems (paper section 4.1: a grid node has 6 edges; section 4: cells should
   // be smaller than the smallest feature).
@@ -112,6 +126,10 @@ int run_info(const InfoCommand& cmd, const CommonOptions& /*common*/) {
   } else {
     out += "largest valence   - (no vertices)\n";
   }
+  if (in.self_intersections == 0) out += "self-intersection none (no two triangles cross)\n";
+  if (in.self_intersections > 0)
+    out += fmt::format("self-intersection {} pairs of triangles cross, the first at {} {} (hexembed mesh refuses it)\n",
+                       in.self_intersections, point_str(in.first_self_intersection), in.self_intersection_place);
   for (const auto& w : in.warnings) out += fmt::format("warning           {}\n", w);
   for (const auto& p : predicted) {
     out += fmt::format("predicted         {}: {}\n", p["entity"].get<std::string>(), p["reason"].get<std::string>());

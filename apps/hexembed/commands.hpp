@@ -36,6 +36,8 @@ struct MeshCommand {
   std::int64_t cell_budget = 4'000'000;
   std::string report;
   bool write_failed = false;  ///< also write the mesh when embedding failed (for inspection)
+  std::string overlaps = "error";             ///< error | subtract (ImportOptions::overlaps)
+  std::vector<std::string> overlap_priority;  ///< solid names keeping overlaps, first first
 };
 
 /// `hexembed info INPUT`.
@@ -43,6 +45,8 @@ struct InfoCommand {
   std::string input;
   bool json = false;
   double feature_angle = 30.0;
+  std::string overlaps = "error";             ///< error | subtract (ImportOptions::overlaps)
+  std::vector<std::string> overlap_priority;  ///< solid names keeping overlaps, first first
 };
 
 /// `hexembed check MESH [--cad MODEL]`.

@@ -34,6 +34,19 @@ const CLI::Validator kPositive(
     },
     "POSITIVE");
 
+/// --overlaps and --overlap-priority (CAD assemblies whose solids interfere).
+void add_overlap_options(CLI::App& sub, std::string& overlaps, std::vector<std::string>& priority) {
+  auto* o = sub.add_option("--overlaps", overlaps,
+                           "CAD assemblies whose solids overlap: error, or subtract (the overlap stays with one "
+                           "solid, the other is cut by it)")
+                ->check(CLI::IsMember({"error", "subtract"}))
+                ->capture_default_str();
+  sub.add_option("--overlap-priority", priority,
+                 "With --overlaps subtract: solid names that keep the overlaps, first first (default: file order)")
+      ->delimiter(',')
+      ->needs(o);
+}
+
 int error_line(const std::string& what, int code) {
   std::fputs(fmt::format("hexembed: error: {}\n", what).c_str(), stderr);
   return code;
@@ -106,6 +119,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   m->add_option("--report", mesh.report, "Write a JSON report (stage times, counts, peak memory)");
   m->add_flag("--write-failed", mesh.write_failed, "Write the mesh even when embedding failed (to inspect it)");
+  add_overlap_options(*m, mesh.overlaps, mesh.overlap_priority);
 
   // --- info ---------------------------------------------------------------------------------------
   InfoCommand info;
@@ -114,6 +128,7 @@ int main(int argc, char** argv) {
   i->add_flag("--json", info.json, "Print JSON instead of text");
   i->add_option("--feature-angle", info.feature_angle, "Triangle meshes: feature angle in degrees")
       ->check(CLI::Range(0.0, 180.0));
+  add_overlap_options(*i, info.overlaps, info.overlap_priority);
 
   // --- check --------------------------------------------------------------------------------------
   CheckCommand check;

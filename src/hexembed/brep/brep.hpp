@@ -90,6 +90,14 @@ struct Volume {
   std::string name;
 };
 
+/// Two solids of an assembly that overlapped, resolved by the importer (OverlapPolicy::Subtract):
+/// `kept` keeps the common volume, `cut` was cut by `kept`.
+struct ResolvedOverlap {
+  std::string kept, cut;      ///< "solid 1 'frame'" (1-based, file order)
+  double volume = 0.0;        ///< the common volume, model units cubed
+  Vec3 where = Vec3::Zero();  ///< its centre of mass
+};
+
 /// Where the model came from and what the importer removed, for `hexembed info` and reports.
 struct ImportInfo {
   std::string source;          ///< file name
@@ -103,7 +111,14 @@ struct ImportInfo {
   Index seam_only_vertices = 0;          ///< kernel vertices that end no feature curve (dropped)
   double tessellation_deflection = 0.0;  ///< chordal deflection used, model units
   double feature_angle_deg = 0.0;        ///< triangle meshes: feature angle used
-  std::vector<std::string> warnings;     ///< things the user should know (sewn, healed, ...)
+  /// Pairs of triangles that cross each other (self_intersect.hpp), -1 when not checked; with the
+  /// first pair's point and what is there ("between shell 0 and shell 1", "where face 3 crosses
+  /// itself").
+  Index self_intersections = -1;
+  Vec3 first_self_intersection = Vec3::Zero();
+  std::string self_intersection_place;
+  std::vector<ResolvedOverlap> resolved_overlaps;  ///< overlapping solids resolved (file order of `cut`)
+  std::vector<std::string> warnings;               ///< things the user should know (sewn, healed, ...)
 };
 
 /// The faceted boundary representation. Plain data; build it with an importer (cad/) or by hand,

@@ -21,6 +21,18 @@
 
 namespace hexembed {
 
+/// What an importer does when the model's surfaces cross each other (brep/self_intersect.hpp).
+enum class SelfIntersectionPolicy {
+  Error,   ///< throw InvalidInput naming the count, the first location and the entities there
+  Report,  ///< record the figures in ImportInfo and go on (`hexembed info`)
+};
+
+/// What the CAD importer does with solids of an assembly that overlap (interfere).
+enum class OverlapPolicy {
+  Error,     ///< throw InvalidInput naming both solids, the overlap's volume and where it is
+  Subtract,  ///< give the overlap to one solid and cut the other by it (ImportInfo::resolved_overlaps)
+};
+
 /// Options of `import_model`.
 struct ImportOptions {
   /// Chordal deflection of the CAD tessellation in model units; 0 = from `cell_size`
@@ -39,6 +51,18 @@ struct ImportOptions {
   double weld_tolerance = 1e-9;
   /// CAD assemblies: the fuzzy value for imprinting/gluing touching solids, fraction of the diagonal.
   double fuzzy = 1e-6;
+  /// Crossing surfaces: an input error (the embedding assumes surfaces meet only along curves) or
+  /// figures in ImportInfo. The check runs on the welded triangles of a mesh and on the tessellation
+  /// of a CAD model, where only crossings deeper than the tessellation's deflection count (shallower
+  /// ones are the chords of nearly tangent faces, not a fault of the model).
+  SelfIntersectionPolicy self_intersections = SelfIntersectionPolicy::Error;
+  /// CAD assemblies: solids that overlap are an input error, or resolved by a boolean cut
+  /// (OpenCASCADE BRepAlgoAPI_Cut) before imprinting: the overlap stays with the solid of higher
+  /// priority and is cut from the other.
+  OverlapPolicy overlaps = OverlapPolicy::Error;
+  /// Subtract: solid names (as `hexembed info` lists them), highest priority first; the solids not
+  /// named rank after them in file order. A name that matches no solid is an InvalidInput.
+  std::vector<std::string> overlap_priority;
   ProgressFn progress;
 };
 
@@ -47,7 +71,8 @@ std::vector<std::string> model_extensions();
 
 /// Reads `path` into a finalized B-Rep. Throws IOError (missing or unreadable file), InvalidInput
 /// (unknown extension, empty, truncated or garbled file, open or non-manifold mesh, non-finite
-/// coordinates, zero volume, overlapping solids), each message starting with the file name.
+/// coordinates, zero volume, overlapping solids, self-intersecting surfaces), each message starting
+/// with the file name.
 BRep import_model(const std::filesystem::path& path, const ImportOptions& options = {});
 
 /// CAD import through OpenCASCADE (STEP, IGES, BREP); see `import_model`.

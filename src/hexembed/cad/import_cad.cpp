@@ -4,20 +4,17 @@
 
 #include "hexembed/cad/import.hpp"
 #include "hexembed/cad/occt_brep.hpp"
+#include "hexembed/cad/sewing.hpp"
 #include "hexembed/core/errors.hpp"
 #include "hexembed/core/progress.hpp"
 
-#include <BRepBndLib.hxx>
-#include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
-#include <BRep_Tool.hxx>
 #include <IFSelect_ReturnStatus.hxx>
 #include <IGESControl_Controller.hxx>
 #include <IGESControl_Reader.hxx>
 #include <IGESData_GlobalSection.hxx>
 #include <IGESData_IGESModel.hxx>
-#include <Bnd_Box.hxx>
 #include <Interface_Check.hxx>
 #include <Interface_CheckIterator.hxx>
 #include <Interface_EntityIterator.hxx>
@@ -27,23 +24,20 @@
 #include <STEPCAFControl_Controller.hxx>
 #include <STEPCAFControl_Reader.hxx>
 #include <STEPControl_Reader.hxx>
-#include <ShapeFix_Solid.hxx>
 #include <Standard_Failure.hxx>
+#include <TColStd_SequenceOfAsciiString.hxx>
 #include <TCollection_AsciiString.hxx>
 #include <TCollection_HAsciiString.hxx>
-#include <TColStd_SequenceOfAsciiString.hxx>
 #include <TDF_Label.hxx>
 #include <TDF_LabelSequence.hxx>
 #include <TDataStd_Name.hxx>
 #include <TDocStd_Document.hxx>
 #include <TopExp_Explorer.hxx>
-#include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
-#include <TopoDS_Shell.hxx>
 #include <XCAFApp_Application.hxx>
-#include <XSControl_WorkSession.hxx>
 #include <XCAFDoc_DocumentTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
+#include <XSControl_WorkSession.hxx>
 
 #include <algorithm>
 #include <cctype>
@@ -419,11 +413,14 @@ void read_step(const fs::path& path, occt::ShapeInput& in) {
     if (reader.TransferRoots() == 0 || reader.NbShapes() == 0) fail(source, "the STEP file transfers no shape");
     in.shape = reader.OneShape();
   }
+  // A shell (surface) model: faces without a solid are sewn like IGES surfaces.
+  if (!has_solid(in.shape) && TopExp_Explorer(in.shape, TopAbs_FACE).More())
+    in.shape = occt::sew_into_solids(in.shape, source, "STEP faces", in.info);
   if (!has_solid(in.shape)) fail(source, "the STEP file holds no solid");
   set_unit_from_file(in.info, unit);
 }
 
-/// IGES; a set of trimmed surfaces without a solid is sewn and closed into solids.
+/// IGES; a set of trimmed surfaces without a solid is sewn and closed into solids (sewing.hpp).
 void read_iges(const fs::path& path, occt::ShapeInput& in) {
   const std::string& source = in.info.source;
   IGESControl_Controller::Init();
@@ -437,41 +434,7 @@ void read_iges(const fs::path& path, occt::ShapeInput& in) {
   }
   if (reader.TransferRoots() == 0 || reader.NbShapes() == 0) fail(source, "the IGES file transfers no shape");
   TopoDS_Shape shape = reader.OneShape();
-  if (!has_solid(shape)) {
-    if (!TopExp_Explorer(shape, TopAbs_FACE).More()) fail(source, "the IGES file holds no surface or solid");
-    Bnd_Box box;
-    BRepBndLib::Add(shape, box, false);
-    const double diagonal = box.IsVoid() ? 1.0 : std::sqrt(box.SquareExtent());
-    BRepBuilderAPI_Sewing sewing(std::max(1e-7, 1e-6 * diagonal));
-    Index faces = 0;
-    for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next(), ++faces) sewing.Add(ex.Current());
-    sewing.Perform();
-    const TopoDS_Shape sewn = sewing.SewedShape();
-    BRep_Builder b;
-    TopoDS_Compound solids;
-    b.MakeCompound(solids);
-    Index closed = 0, open = 0;
-    for (TopExp_Explorer ex(sewn, TopAbs_SHELL); ex.More(); ex.Next()) {
-      const TopoDS_Shell& shell = TopoDS::Shell(ex.Current());
-      if (!BRep_Tool::IsClosed(shell)) {
-        ++open;
-        continue;
-      }
-      ShapeFix_Solid fix;
-      const TopoDS_Solid solid = fix.SolidFromShell(shell);
-      if (solid.IsNull()) {
-        ++open;
-        continue;
-      }
-      b.Add(solids, solid);
-      ++closed;
-    }
-    if (closed == 0)
-      fail(source, "the IGES surfaces do not close a solid after sewing (" + std::to_string(open) + " open shell(s))");
-    in.info.warnings.push_back("sewed " + std::to_string(faces) + " IGES surfaces into " + std::to_string(closed) +
-                               " solid(s)" + (open > 0 ? "; " + std::to_string(open) + " open shell(s) ignored" : ""));
-    shape = solids;
-  }
+  if (!has_solid(shape)) shape = occt::sew_into_solids(shape, source, "IGES surfaces", in.info);
   in.shape = shape;
   set_unit_from_file(in.info, unit);
 }

@@ -5,6 +5,7 @@
 #include "hexembed/cad/feature_split.hpp"
 #include "hexembed/cad/import.hpp"
 #include "hexembed/cad/mesh_readers.hpp"
+#include "hexembed/cad/surface_crossings.hpp"
 #include "hexembed/core/errors.hpp"
 
 #include <algorithm>
@@ -409,6 +410,13 @@ BRep mesh_to_brep(MeshData in, const std::string& source, const ImportOptions& o
     for (const Index t : shell_tris[s]) flip[t] = cavity ? 1 : 0;
   }
   apply_flips(tris, mate, flip);
+  report_progress(progress, kStage, 0.5);
+
+  // ---- 4d. Surfaces crossing each other (overlapping shells, a folded or self-crossing shell). -----
+  ImportInfo crossings;
+  check_surface_crossings(
+      points, tris, 0.0, [&](Index t) { return "shell " + std::to_string(shell[t]); }, "mesh", source, options,
+      crossings);
   report_progress(progress, kStage, 0.6);
 
   // ---- 5 and 6. Feature edges, surfaces, curves, vertices. -----------------------------------------
@@ -454,6 +462,9 @@ BRep mesh_to_brep(MeshData in, const std::string& source, const ImportOptions& o
   brep.info.source = source;
   brep.info.format = in.format;
   brep.info.feature_angle_deg = options.feature_angle_deg;
+  brep.info.self_intersections = crossings.self_intersections;
+  brep.info.first_self_intersection = crossings.first_self_intersection;
+  brep.info.self_intersection_place = std::move(crossings.self_intersection_place);
   brep.info.warnings = std::move(in.warnings);
   FinalizeOptions fin;
   fin.source = source;

@@ -5,6 +5,8 @@
 #include "hexembed/cad/occt_brep.hpp"
 
 #include "hexembed/brep/finalize.hpp"
+#include "hexembed/cad/overlaps.hpp"
+#include "hexembed/cad/surface_crossings.hpp"
 #include "hexembed/core/errors.hpp"
 #include "hexembed/core/progress.hpp"
 
@@ -47,13 +49,6 @@ namespace hexembed::occt {
 
 namespace {
 
-/// "solid 3" or "solid 3 'name'" (1-based, as a user counts) for messages.
-std::string solid_label(const ShapeNames& names, const TopoDS_Shape& solid, std::size_t i) {
-  std::string s = "solid " + std::to_string(i + 1);
-  if (const std::string* n = names.Seek(solid); n != nullptr && !n->empty()) s += " '" + *n + "'";
-  return s;
-}
-
 Vec3 to_vec(const gp_Pnt& p) { return {p.X(), p.Y(), p.Z()}; }
 
 /// Step 1: the distinct solids of the shape (in exploration order) and a warning for loose faces.
@@ -77,42 +72,24 @@ std::vector<TopoDS_Shape> collect_solids(const TopoDS_Shape& shape, ImportInfo& 
 
 /// Step 2: imprint and glue touching solids so that a shared face is one TopoDS_Face used by both.
 /// Replaces `solids` by their images (same order) and carries the names over. Overlapping solids
-/// (a piece of the result that belongs to two inputs, or an input split in several pieces) throw.
+/// (a piece of the result that belongs to two inputs) throw, or with OverlapPolicy::Subtract are cut
+/// apart first (overlaps.hpp) and fused again. An input split in several pieces throws.
 /// The full general fuse is used (no BOPAlgo_GlueShift/GlueFull): the glue options skip the
 /// face/face intersections, so interpenetrating solids would pass unnoticed (each would need a
 /// pairwise BRepAlgoAPI_Common, dearer than the fuse). What gmsh's fragment does, too.
-void imprint_solids(std::vector<TopoDS_Shape>& solids, ShapeNames& names, double fuzzy, const std::string& source) {
-  BOPAlgo_Builder builder;
-  for (const TopoDS_Shape& s : solids) builder.AddArgument(s);
-  builder.SetFuzzyValue(fuzzy);
-  builder.SetRunParallel(false);  // deterministic and the boolean core is not the bottleneck
-  builder.SetNonDestructive(true);
-  builder.SetUseOBB(true);
-  builder.Perform();
-  if (builder.HasErrors())
-    fail(source, "imprinting the " + std::to_string(solids.size()) + " solids failed (OpenCASCADE BOPAlgo_Builder)");
-
-  TopTools_IndexedMapOfShape result;
-  TopExp::MapShapes(builder.Shape(), TopAbs_SOLID, result);
-  std::vector<std::vector<std::size_t>> owners(static_cast<std::size_t>(result.Extent()) + 1);
-  std::vector<std::vector<int>> pieces(solids.size());
-  for (std::size_t i = 0; i < solids.size(); ++i) {
-    TopTools_ListOfShape images = builder.Modified(solids[i]);
-    if (images.IsEmpty() && builder.Images().IsBound(solids[i])) images = builder.Images().Find(solids[i]);
-    if (images.IsEmpty() && !builder.IsDeleted(solids[i])) images.Append(solids[i]);
-    for (TopTools_ListOfShape::Iterator it(images); it.More(); it.Next()) {
-      const int k = result.FindIndex(it.Value());
-      if (k == 0) continue;
-      owners[static_cast<std::size_t>(k)].push_back(i);
-      pieces[i].push_back(k);
-    }
+void imprint_solids(std::vector<TopoDS_Shape>& solids, ShapeNames& names, const ImportOptions& options, double fuzzy,
+                    const std::string& source, ImportInfo& info) {
+  Fuse fuse = general_fuse(solids, fuzzy, source);
+  if (const std::vector<Overlap> overlaps = find_overlaps(fuse); !overlaps.empty()) {
+    if (options.overlaps == OverlapPolicy::Error) fail(source, overlap_message(solids, names, overlaps.front()));
+    subtract_overlaps(solids, names, overlaps, options.overlap_priority, fuzzy, source, info);
+    fuse = general_fuse(solids, fuzzy, source);
+    if (const std::vector<Overlap> left = find_overlaps(fuse); !left.empty())
+      fail(source, "after cutting the overlaps apart, " + overlap_message(solids, names, left.front()));
   }
-  for (std::size_t k = 1; k < owners.size(); ++k) {
-    if (owners[k].size() > 1)
-      fail(source, solid_label(names, solids[owners[k][0]], owners[k][0]) + " and " +
-                       solid_label(names, solids[owners[k][1]], owners[k][1]) +
-                       " overlap (their common volume is not empty)");
-  }
+  BOPAlgo_Builder& builder = *fuse.builder;
+  const TopTools_IndexedMapOfShape& result = fuse.result;
+  const std::vector<std::vector<int>>& pieces = fuse.pieces;
   for (std::size_t i = 0; i < solids.size(); ++i) {
     if (pieces[i].size() != 1)
       fail(source, solid_label(names, solids[i], i) + (pieces[i].empty() ? " vanished while imprinting"
@@ -369,6 +346,12 @@ std::mutex& exchange_mutex() {
 
 void fail(const std::string& source, const std::string& what) { throw InvalidInput(source + ": " + what); }
 
+std::string solid_label(const ShapeNames& names, const TopoDS_Shape& solid, std::size_t i) {
+  std::string s = "solid " + std::to_string(i + 1);
+  if (const std::string* n = names.Seek(solid); n != nullptr && !n->empty()) s += " '" + *n + "'";
+  return s;
+}
+
 namespace {
 
 /// Steps 1-8 of `shape_to_brep` (everything but finalize), filling `brep` from `input`.
@@ -385,7 +368,7 @@ void build_brep(ShapeInput& input, const ImportOptions& options, const std::stri
     report_progress(options.progress, "import", 0.1);
 
     // Step 2: imprint touching solids (STEP keeps no shared faces).
-    if (solids.size() > 1) imprint_solids(solids, input.names, options.fuzzy * diagonal, source);
+    if (solids.size() > 1) imprint_solids(solids, input.names, options, options.fuzzy * diagonal, source, input.info);
     report_progress(options.progress, "import", 0.3);
 
     // Step 3: tessellate. Clean first: a file may carry a triangulation made with other settings.
@@ -422,6 +405,26 @@ void build_brep(ShapeInput& input, const ImportOptions& options, const std::stri
     if (pool.mismatched_edges > 0)
       input.info.warnings.push_back(std::to_string(pool.mismatched_edges) +
                                     " edge tessellation(s) differed between faces and were snapped");
+
+    // Step 4b: faces crossing each other (a self-intersecting solid): each face's triangles once,
+    // so a face shared by two imprinted solids is not compared with itself. Crossings shallower than
+    // the deflection are the chords of nearly tangent faces, not a fault of the model.
+    {
+      std::vector<Triangle> all_tris;
+      std::vector<int> tri_face;
+      for (int f = 0; f < nf; ++f)
+        for (const Triangle& t : face_tris[static_cast<std::size_t>(f)]) {
+          all_tris.push_back(t);
+          tri_face.push_back(f);
+        }
+      check_surface_crossings(
+          pool.points, all_tris, std::max(1e-6 * diagonal, deflection),
+          [&](Index t) {
+            const int f = tri_face[static_cast<std::size_t>(t)];
+            return face_label(input.names, topo.faces(f + 1), f + 1);
+          },
+          "model (its faces cross each other)", source, options, input.info);
+    }
 
     // Step 5: face uses per solid (FORWARD: the surface normal points out of the solid); solids
     // whose uses enclose a negative volume are inside out and get their uses reversed.

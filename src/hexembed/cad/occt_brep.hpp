@@ -63,12 +63,15 @@ void catch_signals(const std::function<void()>& body);
 /// Throws InvalidInput with the message "<source>: <what>".
 [[noreturn]] void fail(const std::string& source, const std::string& what);
 
+/// "solid 3" or "solid 3 'name'" (`i` 0-based; printed 1-based, as a user counts) for messages.
+std::string solid_label(const ShapeNames& names, const TopoDS_Shape& solid, std::size_t i);
+
 /// Converts the solids of `input.shape` into a finalized faceted B-Rep (model units as in the shape).
 ///
 /// - More than one solid: imprinted with `BOPAlgo_Builder` (general fuse, fuzzy value
 ///   `options.fuzzy` times the bounding-box diagonal) so that a face shared by two solids is one
 ///   surface with both volumes on its sides; overlapping solids (also one inside another) are
-///   rejected, naming both.
+///   rejected, naming both, or with `options.overlaps` = Subtract cut apart first (overlaps.hpp).
 /// - A solid whose faces enclose a negative volume (inside out) is reversed, with a warning.
 /// - Seams are edges used twice by one face; degenerate edges are BRep_Tool::Degenerated ones.
 /// - Tessellated with `BRepMesh_IncrementalMesh`, chordal deflection `options.deflection`, else
@@ -81,8 +84,9 @@ void catch_signals(const std::function<void()>& body);
 /// while using it.
 std::mutex& exchange_mutex();
 
-/// Throws InvalidInput ("<source>: ...") when the shape holds no solid, solids overlap, a face cannot
-/// be tessellated, or the result fails `finalize_brep`'s checks; Cancelled from the progress hook.
+/// Throws InvalidInput ("<source>: ...") when the shape holds no solid, solids overlap (and are not
+/// to be subtracted), faces cross each other, a face cannot be tessellated, or the result fails
+/// `finalize_brep`'s checks; Cancelled from the progress hook.
 BRep shape_to_brep(ShapeInput input, const ImportOptions& options);
 
 }  // namespace hexembed::occt

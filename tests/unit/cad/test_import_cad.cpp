@@ -8,6 +8,7 @@
 #include "hexembed/brep/finalize.hpp"
 #include "hexembed/cad/generate.hpp"
 #include "hexembed/core/errors.hpp"
+#include "occt_fixtures.hpp"
 #include "test_support.hpp"
 
 #include <BRepBuilderAPI_MakeFace.hxx>
@@ -55,6 +56,8 @@ namespace hexembed {
 namespace {
 
 namespace fs = std::filesystem;
+using test::new_doc;
+using test::write_xcaf_step;
 
 void write_bytes(const fs::path& p, const std::string& bytes) {
   std::ofstream out(p, std::ios::binary);
@@ -64,22 +67,6 @@ void write_bytes(const fs::path& p, const std::string& bytes) {
 std::string read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-/// Writes an XCAF document as STEP with product and sub-shape (face) names.
-void write_xcaf_step(const Handle(TDocStd_Document)& doc, const fs::path& path) {
-  STEPCAFControl_Controller::Init();  // registers the parameter, read when the writer is made
-  ASSERT_TRUE(Interface_Static::SetIVal("write.stepcaf.subshapes.name", 1));
-  STEPCAFControl_Writer writer;
-  writer.SetNameMode(true);
-  ASSERT_TRUE(writer.Transfer(doc, STEPControl_AsIs));
-  ASSERT_EQ(writer.Write(path.string().c_str()), IFSelect_RetDone);
-}
-
-Handle(TDocStd_Document) new_doc() {
-  Handle(TDocStd_Document) doc;
-  XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
-  return doc;
 }
 
 /// The face of `shape` whose points all have z == `z`.
@@ -440,7 +427,10 @@ TEST(ImportCad, StepWithoutSolidThrows) {
     import_cad(dir / "face.step");
     FAIL() << "no exception";
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("no solid"), std::string::npos) << e.what();
+    // A face model is sewn like IGES surfaces; one square closes nothing, its four edges stay free.
+    const std::string m = e.what();
+    EXPECT_NE(m.find("the STEP faces do not close a solid after sewing"), std::string::npos) << m;
+    EXPECT_NE(m.find("4 free edges of total length 4, the first at ("), std::string::npos) << m;
   }
 }
 
