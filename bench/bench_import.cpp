@@ -3,9 +3,10 @@
 //    skipped with a message when the shared corpus is absent;
 //  - BM_ImportGeneratedStep/<model>: a generated model written to a temporary STEP file, then imported;
 //  - BM_GenerateModel/<model>: the generated model without the STEP round trip;
-//  - BM_SelfIntersectionShareTorus1M: a torus of 10^6 triangles as a binary STL, imported (the
-//    self-intersection check included), then the check alone on the imported triangles; the counter
-//    `share` is the check's time over the rest of the import (goal: at most 0.05).
+//  - BM_SelfIntersectionShareTorus1M: a torus of 10^6 triangles as a binary STL, imported without
+//    and with the self-intersection check (which runs on a second core during the import's serial
+//    steps), and the check alone on the imported triangles; `share` = what the check adds to the
+//    import's wall time, over the import without it (goal: at most 0.05 on 2 idle cores).
 #include "hexembed/brep/self_intersect.hpp"
 #include "hexembed/cad/generate.hpp"
 #include "hexembed/cad/import.hpp"
@@ -117,26 +118,31 @@ void write_torus_stl(const fs::path& file, int n, int m) {
 void BM_SelfIntersectionShareTorus1M(benchmark::State& state) {
   const fs::path file = fs::temp_directory_path() / ("hexembed_bench_" + std::to_string(::getpid()) + "_torus.stl");
   write_torus_stl(file, 1000, 500);
-  double import_s = 0.0, check_s = 0.0;
+  hexembed::ImportOptions without;
+  without.self_intersections = hexembed::SelfIntersectionPolicy::Skip;
+  double with_s = 0.0, without_s = 0.0, alone_s = 0.0;
   hexembed::BRep last;
+  auto seconds = [](auto t0) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
+    auto t0 = std::chrono::steady_clock::now();
+    last = hexembed::import_model(file, without);
+    without_s += seconds(t0);
+    t0 = std::chrono::steady_clock::now();
     last = hexembed::import_model(file);
-    const auto t1 = std::chrono::steady_clock::now();
+    with_s += seconds(t0);
     std::vector<hexembed::Triangle> tris;
     for (const auto& s : last.surfaces) tris.insert(tris.end(), s.triangles.begin(), s.triangles.end());
-    const auto t2 = std::chrono::steady_clock::now();
+    t0 = std::chrono::steady_clock::now();
     const hexembed::SelfIntersections r = hexembed::find_self_intersections(last.points, tris);
-    const auto t3 = std::chrono::steady_clock::now();
+    alone_s += seconds(t0);
     benchmark::DoNotOptimize(r.crossing_pairs);
-    import_s += std::chrono::duration<double>(t1 - t0).count();
-    check_s += std::chrono::duration<double>(t3 - t2).count();
   }
   add_counters(state, last);
   const auto n = static_cast<double>(state.iterations());
-  state.counters["import_s"] = import_s / n;
-  state.counters["check_s"] = check_s / n;
-  state.counters["share"] = check_s / std::max(1e-9, import_s - check_s);
+  state.counters["import_s"] = without_s / n;
+  state.counters["import_checked_s"] = with_s / n;
+  state.counters["check_alone_s"] = alone_s / n;
+  state.counters["share"] = (with_s - without_s) / without_s;
   std::error_code ec;
   fs::remove(file, ec);
 }

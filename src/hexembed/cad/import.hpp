@@ -25,6 +25,7 @@ namespace hexembed {
 enum class SelfIntersectionPolicy {
   Error,   ///< throw InvalidInput naming the count, the first location and the entities there
   Report,  ///< record the figures in ImportInfo and go on (`hexembed info`)
+  Skip,    ///< do not look (ImportInfo::self_intersections stays -1): the caller vouches for the surfaces
 };
 
 /// What the CAD importer does with solids of an assembly that overlap (interfere).

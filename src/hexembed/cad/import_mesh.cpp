@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -147,6 +148,66 @@ struct MeshData {
   std::string format;
   std::vector<std::string> warnings;
 };
+
+/// Steps 5 to 7 of `mesh_to_brep` on closed, oriented shells: feature edges, surfaces, curves,
+/// vertices, the import information, finalize.
+BRep shells_to_brep(MeshData& in, std::vector<Vec3> points, const std::vector<Triangle>& tris,
+                    const std::vector<Index>& mate, const std::vector<Index>& groups, const std::vector<Index>& shell,
+                    const std::vector<Index>& shell_volume_id, Index num_volumes, const std::string& source,
+                    const ImportOptions& options) {
+  const ProgressFn& progress = options.progress;
+  const auto nt = static_cast<Index>(tris.size());
+  // ---- 5 and 6. Feature edges, surfaces, curves, vertices. -----------------------------------------
+  const FeatureSplit split = split_by_features(points, tris, mate, groups, options.feature_angle_deg);
+  if (split.dropped_feature_edges > 0)
+    in.warnings.push_back(std::to_string(split.dropped_feature_edges) +
+                          " feature edges with the same surface on both sides (creases fading out) made no curve");
+  report_progress(progress, kStage, 0.8);
+
+  BRep brep;
+  brep.points = std::move(points);
+  brep.surfaces.resize(static_cast<std::size_t>(split.num_surfaces));
+  for (Index t = 0; t < nt; ++t) brep.surfaces[split.triangle_surface[t]].triangles.push_back(tris[t]);
+  std::vector<Index> surface_shell(static_cast<std::size_t>(split.num_surfaces), kNone);
+  for (Index t = 0; t < nt; ++t) surface_shell[split.triangle_surface[t]] = shell[t];
+  brep.volumes.resize(static_cast<std::size_t>(num_volumes));
+  std::vector<Index> name_uses(in.group_names.size(), 0);
+  for (Index s = 0; s < split.num_surfaces; ++s) {
+    Surface& surf = brep.surfaces[s];
+    surf.inner = shell_volume_id[surface_shell[s]];
+    surf.outer = kNone;
+    const Index g = split.surface_group[s];
+    if (g >= 0 && g < static_cast<Index>(in.group_names.size()) && !in.group_names[g].empty()) {
+      surf.name = in.group_names[g];
+      if (++name_uses[g] > 1) surf.name.append(1, '_').append(std::to_string(name_uses[g]));
+    }
+    brep.volumes[surf.inner].surfaces.push_back(SurfaceUse{s, false});
+  }
+  for (const Index p : split.vertex_points) {
+    Vertex v;
+    v.point = p;
+    brep.vertices.push_back(std::move(v));
+  }
+  for (const FeatureCurve& fc : split.curves) {
+    Curve c;
+    c.points = fc.points;
+    c.start = fc.start;
+    c.end = fc.end;
+    brep.curves.push_back(std::move(c));
+  }
+
+  // ---- 7. Import information, finalize. -------------------------------------------------------------
+  brep.info.source = source;
+  brep.info.format = in.format;
+  brep.info.feature_angle_deg = options.feature_angle_deg;
+  brep.info.warnings = std::move(in.warnings);
+  FinalizeOptions fin;
+  fin.source = source;
+  fin.progress = options.progress;
+  finalize_brep(brep, fin);
+  report_progress(progress, kStage, 1.0);
+  return brep;
+}
 
 BRep mesh_to_brep(MeshData in, const std::string& source, const ImportOptions& options) {
   const ProgressFn& progress = options.progress;
@@ -307,6 +368,10 @@ BRep mesh_to_brep(MeshData in, const std::string& source, const ImportOptions& o
   const auto nt = static_cast<Index>(tris.size());
   if (nt < 4)
     fail("only " + std::to_string(nt) + " triangles remain after welding: a closed mesh needs at least 4");
+  // 2g. The self-intersection check of the welded triangles starts on another core; step 4d takes
+  //     its result (flips of step 4 reorder no triangle, so its indices stay valid).
+  std::optional<CrossingCheckTask> crossings;
+  if (options.self_intersections != SelfIntersectionPolicy::Skip) crossings.emplace(points, tris, 0.0);
   report_progress(progress, kStage, 0.3);
 
   // ---- 3. Manifold and closed: every edge on exactly two triangles, one fan per point. -------------
@@ -410,67 +475,23 @@ BRep mesh_to_brep(MeshData in, const std::string& source, const ImportOptions& o
     for (const Index t : shell_tris[s]) flip[t] = cavity ? 1 : 0;
   }
   apply_flips(tris, mate, flip);
-  report_progress(progress, kStage, 0.5);
-
-  // ---- 4d. Surfaces crossing each other (overlapping shells, a folded or self-crossing shell). -----
-  ImportInfo crossings;
-  check_surface_crossings(
-      points, tris, 0.0, [&](Index t) { return "shell " + std::to_string(shell[t]); }, "mesh", source, options,
-      crossings);
   report_progress(progress, kStage, 0.6);
 
-  // ---- 5 and 6. Feature edges, surfaces, curves, vertices. -----------------------------------------
-  const FeatureSplit split = split_by_features(points, tris, mate, groups, options.feature_angle_deg);
-  if (split.dropped_feature_edges > 0)
-    in.warnings.push_back(std::to_string(split.dropped_feature_edges) +
-                          " feature edges with the same surface on both sides (creases fading out) made no curve");
-  report_progress(progress, kStage, 0.8);
-
+  // ---- 4d. Surfaces crossing each other (overlapping shells, a folded or self-crossing shell): the
+  //      check started after step 2 ends here. A crossing is the root cause of anything steps 5 to 7
+  //      may find, so it is reported first.
+  auto shell_label = [&](Index t) { return "shell " + std::to_string(shell[t]); };
   BRep brep;
-  brep.points = std::move(points);
-  brep.surfaces.resize(static_cast<std::size_t>(split.num_surfaces));
-  for (Index t = 0; t < nt; ++t) brep.surfaces[split.triangle_surface[t]].triangles.push_back(tris[t]);
-  std::vector<Index> surface_shell(static_cast<std::size_t>(split.num_surfaces), kNone);
-  for (Index t = 0; t < nt; ++t) surface_shell[split.triangle_surface[t]] = shell[t];
-  brep.volumes.resize(static_cast<std::size_t>(num_volumes));
-  std::vector<Index> name_uses(in.group_names.size(), 0);
-  for (Index s = 0; s < split.num_surfaces; ++s) {
-    Surface& surf = brep.surfaces[s];
-    surf.inner = shell_volume_id[surface_shell[s]];
-    surf.outer = kNone;
-    const Index g = split.surface_group[s];
-    if (g >= 0 && g < static_cast<Index>(in.group_names.size()) && !in.group_names[g].empty()) {
-      surf.name = in.group_names[g];
-      if (++name_uses[g] > 1) surf.name += "_" + std::to_string(name_uses[g]);
-    }
-    brep.volumes[surf.inner].surfaces.push_back(SurfaceUse{s, false});
+  try {
+    brep = shells_to_brep(in, std::move(points), tris, mate, groups, shell, shell_volume_id, num_volumes, source,
+                          options);
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::exception&) {
+    if (crossings) crossings->finish(shell_label, "mesh", source, options, brep.info);
+    throw;
   }
-  for (const Index p : split.vertex_points) {
-    Vertex v;
-    v.point = p;
-    brep.vertices.push_back(std::move(v));
-  }
-  for (const FeatureCurve& fc : split.curves) {
-    Curve c;
-    c.points = fc.points;
-    c.start = fc.start;
-    c.end = fc.end;
-    brep.curves.push_back(std::move(c));
-  }
-
-  // ---- 7. Import information, finalize. -------------------------------------------------------------
-  brep.info.source = source;
-  brep.info.format = in.format;
-  brep.info.feature_angle_deg = options.feature_angle_deg;
-  brep.info.self_intersections = crossings.self_intersections;
-  brep.info.first_self_intersection = crossings.first_self_intersection;
-  brep.info.self_intersection_place = std::move(crossings.self_intersection_place);
-  brep.info.warnings = std::move(in.warnings);
-  FinalizeOptions fin;
-  fin.source = source;
-  fin.progress = options.progress;
-  finalize_brep(brep, fin);
-  report_progress(progress, kStage, 1.0);
+  if (crossings) crossings->finish(shell_label, "mesh", source, options, brep.info);
   return brep;
 }
 

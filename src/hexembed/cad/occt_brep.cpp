@@ -409,7 +409,7 @@ void build_brep(ShapeInput& input, const ImportOptions& options, const std::stri
     // Step 4b: faces crossing each other (a self-intersecting solid): each face's triangles once,
     // so a face shared by two imprinted solids is not compared with itself. Crossings shallower than
     // the deflection are the chords of nearly tangent faces, not a fault of the model.
-    {
+    if (options.self_intersections != SelfIntersectionPolicy::Skip) {
       std::vector<Triangle> all_tris;
       std::vector<int> tri_face;
       for (int f = 0; f < nf; ++f)

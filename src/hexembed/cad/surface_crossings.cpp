@@ -6,6 +6,7 @@
 #include "hexembed/core/errors.hpp"
 
 #include <cstdio>
+#include <utility>
 
 namespace hexembed {
 
@@ -17,15 +18,10 @@ std::string point_str(const Vec3& p) {
   return buf;
 }
 
-}  // namespace
-
-void check_surface_crossings(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, double tolerance,
-                             const std::function<std::string(Index)>& label, const std::string& what,
-                             const std::string& source, const ImportOptions& options, ImportInfo& info) {
-  SelfIntersectionOptions so;
-  so.tolerance = tolerance;
-  so.progress = options.progress;
-  const SelfIntersections r = find_self_intersections(points, triangles, so);
+/// Records `r` in `info` and applies the policy (see check_surface_crossings).
+void report_crossings(const SelfIntersections& r, const std::function<std::string(Index)>& label,
+                      const std::string& what, const std::string& source, const ImportOptions& options,
+                      ImportInfo& info) {
   info.self_intersections = r.crossing_pairs;
   if (r.crossing_pairs == 0) return;
   info.first_self_intersection = r.first_point;
@@ -35,6 +31,39 @@ void check_surface_crossings(const std::vector<Vec3>& points, const std::vector<
   throw InvalidInput(source + ": self-intersecting " + what + ": " + std::to_string(r.crossing_pairs) +
                      (r.crossing_pairs == 1 ? " pair" : " pairs") + " of triangles cross, the first at " +
                      point_str(r.first_point) + " " + info.self_intersection_place);
+}
+
+}  // namespace
+
+void check_surface_crossings(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, double tolerance,
+                             const std::function<std::string(Index)>& label, const std::string& what,
+                             const std::string& source, const ImportOptions& options, ImportInfo& info) {
+  SelfIntersectionOptions so;
+  so.tolerance = tolerance;
+  so.progress = options.progress;
+  report_crossings(find_self_intersections(points, triangles, so), label, what, source, options, info);
+}
+
+CrossingCheckTask::CrossingCheckTask(std::vector<Vec3> points, std::vector<Triangle> triangles, double tolerance)
+    : points_(std::move(points)), triangles_(std::move(triangles)) {
+  group_.run([this, tolerance] {
+    try {
+      SelfIntersectionOptions so;
+      so.tolerance = tolerance;
+      result_ = find_self_intersections(points_, triangles_, so);
+    } catch (...) {
+      error_ = std::current_exception();
+    }
+  });
+}
+
+CrossingCheckTask::~CrossingCheckTask() { group_.wait(); }
+
+void CrossingCheckTask::finish(const std::function<std::string(Index)>& label, const std::string& what,
+                               const std::string& source, const ImportOptions& options, ImportInfo& info) {
+  group_.wait();
+  if (error_) std::rethrow_exception(error_);
+  report_crossings(result_, label, what, source, options, info);
 }
 
 }  // namespace hexembed

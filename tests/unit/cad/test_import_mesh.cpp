@@ -126,6 +126,36 @@ TEST(BrepFromTriangles, TwoDisjointCubesAreTwoVolumes) {
   }
 }
 
+TEST(BrepFromTriangles, OverlappingShellsAreRefusedReportedOrSkipped) {
+  TestMesh m = test::cube();
+  test::append(m, test::cube(Vec3(0.5, 0.3, 0.2)));
+  expect_error<InvalidInput>([&] { from_mesh(m); },
+                             {"test mesh: self-intersecting mesh: 12 pairs of triangles cross, the first at (0.75, "
+                              "0.3, 1) between shell 0 and shell 1"});
+  ImportOptions report;
+  report.self_intersections = SelfIntersectionPolicy::Report;
+  const BRep b = from_mesh(m, report);
+  EXPECT_EQ(b.num_volumes(), 2);
+  EXPECT_EQ(b.info.self_intersections, 12);
+  EXPECT_EQ(b.info.first_self_intersection, Vec3(0.75, 0.3, 1));
+  EXPECT_EQ(b.info.self_intersection_place, "between shell 0 and shell 1");
+  ImportOptions skip;
+  skip.self_intersections = SelfIntersectionPolicy::Skip;
+  EXPECT_EQ(from_mesh(m, skip).info.self_intersections, -1);
+  // The same cubes apart: checked, nothing found.
+  TestMesh apart = test::cube();
+  test::append(apart, test::cube(Vec3(3, 0, 0)));
+  EXPECT_EQ(from_mesh(apart).info.self_intersections, 0);
+}
+
+TEST(BrepFromTriangles, AShellCrossingItselfIsNamed) {
+  // A sphere whose top cap is pushed down through its bottom: one closed shell crossing itself.
+  TestMesh m = test::icosphere(2);
+  for (Vec3& p : m.points)
+    if (p.z() > 0.5) p.z() = -1.5 + p.z();
+  expect_error<InvalidInput>([&] { from_mesh(m); }, {"test mesh: self-intersecting mesh: ", "where shell 0 crosses itself"});
+}
+
 TEST(BrepFromTriangles, IcosphereIsOneSurfaceWithoutCurves) {
   const TestMesh m = test::icosphere(3, Vec3(1, 1, 1), 2.0);
   const BRep b = from_mesh(m);
