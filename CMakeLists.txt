@@ -14,6 +14,15 @@ option(HEXEMBED_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HEXEMBED_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(HEXEMBED_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(HEXEMBED_WERROR "Treat warnings as errors" OFF)
+option(HEXEMBED_BUILD_CORPUS "Build the corpus test tier (tests/corpus)" ON)
+set(HEXEMBED_SANITIZE "" CACHE STRING
+    "Sanitizers for every target, as -fsanitize= takes them (scripts/test-sanitizers.sh: address,undefined)")
+
+if(HEXEMBED_SANITIZE)
+  # Fail at the first finding (no recovery), with frame pointers for readable stacks.
+  add_compile_options(-fsanitize=${HEXEMBED_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${HEXEMBED_SANITIZE})
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HexembedDependencies)

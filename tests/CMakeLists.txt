@@ -29,7 +29,7 @@ hexembed_unit_tests(complete hexembed::cad hexembed::verify)
 
 # Corpus tier over ../shared/models: each test skips with a message when the folder is absent.
 file(GLOB corpus_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/*.cpp)
-if(corpus_srcs)
+if(corpus_srcs AND HEXEMBED_BUILD_CORPUS)
   add_executable(test_corpus ${corpus_srcs} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
   target_include_directories(test_corpus PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(test_corpus PRIVATE hexembed::cad hexembed::embed hexembed::mesh hexembed::verify

@@ -113,7 +113,8 @@ TEST(PillowCurves, InterfacesGetATwoSidedSheet) {
   for (Index s = 0; s < m.topology.num_surfaces(); ++s)
     if (m.topology.surface_volumes[static_cast<std::size_t>(s)][1] != kNone) iface = s;
   ASSERT_NE(iface, kNone);
-  const auto& rim = m.topology.surface_curves[static_cast<std::size_t>(iface)];
+  // A copy: `m` is replaced below, and its tables with it.
+  const std::vector<Index> rim = m.topology.surface_curves[static_cast<std::size_t>(iface)];
   ASSERT_GE(rim.size(), 2u);
   // Merge two rim curves that meet at a corner of the interface (the first pair that folds a quad).
   auto folding_quads = [&](const HexMesh& mm) {
