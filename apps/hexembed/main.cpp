@@ -140,6 +140,12 @@ int main(int argc, char** argv) {
   c->add_option("--max-dist-cells", check.max_dist_cells, "Fail when an owned node is farther from its entity");
   c->add_flag("--json", check.json, "Also print the figures as JSON");
 
+  // A first word that is neither an option nor a subcommand ("hexembed mesch"): CLI11 would only say
+  // that a subcommand is required.
+  if (argc > 1 && argv[1][0] != '-' &&
+      app.get_subcommands([&](const CLI::App* sub) { return sub->check_name(argv[1]); }).empty())
+    return error_line(fmt::format("unknown subcommand '{}' (expected mesh, info or check; see hexembed --help)", argv[1]),
+                      2);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

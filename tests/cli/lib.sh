@@ -11,23 +11,26 @@ passes=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 pass() { passes=$((passes + 1)); }
 
-# expect_error NAME FILE_TO_NAME ARGS...: exit 2, exactly one stderr line "hexembed: error: ..." naming
-# FILE_TO_NAME, nothing on stdout, and no file (not even a temporary one) left in $WORK/out.
-expect_error() {
-  local name="$1" must_name="$2"
-  shift 2
+# expect_exit CODE NAME TEXTS ARGS...: exit CODE, exactly one stderr line "hexembed: error: ..."
+# containing each of TEXTS (separated by ';'; the file, option or entity to name), nothing on stdout,
+# and no file (not even a temporary one) left in $WORK/out.
+expect_exit() {
+  local code="$1" name="$2" texts="$3"
+  shift 3
   rm -rf "$WORK/out"
   mkdir -p "$WORK/out"
   "$HEXEMBED" "$@" >"$WORK/stdout" 2>"$WORK/stderr"
   local rc=$?
   local lines
   lines=$(wc -l <"$WORK/stderr")
-  if [ "$rc" -ne 2 ]; then fail "$name: exit code $rc, expected 2 ($(head -c 300 "$WORK/stderr"))"; return; fi
+  if [ "$rc" -ne "$code" ]; then fail "$name: exit code $rc, expected $code ($(head -c 300 "$WORK/stderr"))"; return; fi
   if [ "$lines" -ne 1 ]; then fail "$name: $lines lines on stderr, expected one: $(head -c 300 "$WORK/stderr")"; return; fi
   if ! grep -q "^hexembed: error: " "$WORK/stderr"; then fail "$name: stderr is not an error line: $(cat "$WORK/stderr")"; return; fi
-  if [ -n "$must_name" ] && ! grep -qF -- "$must_name" "$WORK/stderr"; then
-    fail "$name: the error does not name $must_name: $(cat "$WORK/stderr")"; return
-  fi
+  local text
+  IFS=';' read -ra wanted <<<"$texts"
+  for text in "${wanted[@]}"; do
+    if ! grep -qF -- "$text" "$WORK/stderr"; then fail "$name: the error does not name '$text': $(cat "$WORK/stderr")"; return; fi
+  done
   if [ -s "$WORK/stdout" ]; then fail "$name: wrote to stdout"; return; fi
   if [ -n "$(ls -A "$WORK/out")" ]; then fail "$name: left files behind: $(ls -A "$WORK/out")"; return; fi
   echo "ok: $name -> $(cat "$WORK/stderr")"
