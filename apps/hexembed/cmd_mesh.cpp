@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "progress_bar.hpp"
+#include "run_limits.hpp"
 
 #include "hexembed/core/errors.hpp"
 #include "hexembed/io/write_mesh.hpp"
@@ -14,6 +15,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <system_error>
+#include <vector>
 
 namespace hexembed::cli {
 
@@ -48,14 +52,15 @@ void check_outputs(const MeshCommand& cmd) {
 }
 
 /// The library's options from the command line, notes printed as the run makes them.
-MeshOptions mesh_options(const MeshCommand& cmd, const CommonOptions& common, ProgressBar& bar) {
+MeshOptions mesh_options(const MeshCommand& cmd, const CommonOptions& common, ProgressBar& bar, RunLimits& limits) {
   MeshOptions o = cmd.options;
   o.method = parse_method(cmd.method);
   o.stage = parse_stage(cmd.stage);
   o.pillow = parse_pillow(cmd.pillow);
   o.overlaps = cmd.overlaps == "subtract" ? OverlapPolicy::Subtract : OverlapPolicy::Error;
   o.overlap_priority = cmd.overlap_priority;
-  o.progress = bar.hook();
+  o.progress = limits.track(bar.hook());
+  o.cancel = [&limits] { return limits.stop(); };
   o.on_note = [&common](const MeshNote& n) {
     say(common, (n.kind == MeshNote::Kind::Resolution ? "hexembed: " : "hexembed: note: ") + n.text);
   };
@@ -179,16 +184,48 @@ int print_success(const MeshResult& r, const MeshCommand& cmd, const CommonOptio
 int run_mesh(const MeshCommand& cmd, const CommonOptions& common) {
   check_outputs(cmd);
   ProgressBar bar(!common.quiet);
-  MeshResult result = mesh_model(cmd.input, mesh_options(cmd, common, bar));
+  // Signals and the time limit cancel the pipeline through its hook; they end the run here, with
+  // nothing written (each output is written to a temporary name and renamed when complete).
+  RunLimits limits(cmd.time_limit);
+  const auto stopped = [&] {
+    bar.finish();
+    tell("hexembed: error: " + limits.message());
+    return limits.exit_code();
+  };
+  std::optional<MeshResult> run;
+  try {
+    run.emplace(mesh_model(cmd.input, mesh_options(cmd, common, bar, limits)));
+  } catch (const Cancelled&) {
+    if (limits.stop()) return stopped();
+    throw;
+  }
+  MeshResult& result = *run;
   bar.finish();
 
-  // Every output (each atomically); a failed mesh is written only when asked.
+  // Every output (each atomically); a failed mesh is written only when asked. A signal or the
+  // time limit while writing removes what this run wrote.
   result.report.begin("write");
-  if (result.ok || cmd.write_failed) {
-    const WriteOptions wo = result_write_options(result, cmd.binary);
-    for (const auto& out : cmd.outputs) write_mesh(result.mesh, out, wo);
+  std::vector<std::filesystem::path> written;
+  const auto write_all = [&] {
+    if (result.ok || cmd.write_failed) {
+      const WriteOptions wo = result_write_options(result, cmd.binary);
+      for (const auto& out : cmd.outputs) {
+        if (limits.stop()) return;
+        write_mesh(result.mesh, out, wo);
+        written.emplace_back(out);
+      }
+    }
+    if (!cmd.report.empty() && !limits.stop()) {
+      result.report.write(cmd.report);
+      written.emplace_back(cmd.report);
+    }
+  };
+  write_all();
+  if (limits.stop()) {
+    std::error_code ec;
+    for (const auto& f : written) std::filesystem::remove(f, ec);
+    return stopped();
   }
-  if (!cmd.report.empty()) result.report.write(cmd.report);
 
   print_diagnostics(result);
   if (result.inverted()) {

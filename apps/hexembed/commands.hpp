@@ -30,6 +30,7 @@ struct MeshCommand {
   bool binary = false;
   std::string report;
   bool write_failed = false;  ///< also write the mesh when embedding failed (for inspection)
+  double time_limit = 0.0;    ///< seconds; 0 = none (run_limits.hpp)
   std::string overlaps = "error";             ///< error | subtract (ImportOptions::overlaps)
   std::vector<std::string> overlap_priority;  ///< solid names keeping overlaps, first first
 };

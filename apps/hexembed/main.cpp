@@ -123,6 +123,10 @@ int main(int argc, char** argv) {
   m->add_option("--report", mesh.report, "Write a JSON report (stage times, counts, peak memory)");
   m->add_flag("--write-failed", mesh.write_failed, "Write the mesh even when embedding failed (to inspect it)");
   add_overlap_options(*m, mesh.overlaps, mesh.overlap_priority);
+  m->add_option("--time-limit", mesh.time_limit,
+                 "Stop after this many seconds: exit 1 naming the stage reached, nothing written (SIGINT and "
+                 "SIGTERM stop the run the same way, exit 130 and 143)")
+      ->check(kPositive);
 
   // --- info ---------------------------------------------------------------------------------------
   InfoCommand info;

@@ -210,6 +210,8 @@ negative thread count            | 2 | --threads                          |     
 cell budget too small            | 2 | --cell-budget                      |        | mesh $IN/cube.stl -o $OUT --cell-budget 5
 zero deflection                  | 2 | --deflection                       |        | mesh $IN/cube.stl -o $OUT --deflection 0
 negative smoothing sweeps        | 2 | --max-iterations                   |        | mesh $IN/cube.stl -o $OUT --max-iterations -1
+zero time limit                  | 2 | --time-limit                       |        | mesh $IN/cube.stl -o $OUT --time-limit 0
+time limit not a number          | 2 | --time-limit;soon                  |        | mesh $IN/cube.stl -o $OUT --time-limit soon
 unknown output format            | 2 | x.docx                             |        | mesh $IN/cube.stl -o $WORK/out/x.docx --cells 10
 missing output folder            | 2 | nowhere                            |        | mesh $IN/cube.stl -o $WORK/out/nowhere/x.msh --cells 10
 no output                        | 2 | --output                           |        | mesh $IN/cube.stl --cells 10

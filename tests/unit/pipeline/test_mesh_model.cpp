@@ -1,7 +1,8 @@
 // pipeline/mesh_model.cpp: the whole pipeline of `hexembed mesh` as one call on the project's
 // generated models: a valid mesh verified equivalent with the B-Rep's entity counts, the per-entity
 // diagnostic of a valence-7 vertex, inverted regions, features below the cell, the notes, the hooks
-// (progress, cancel), the options' errors, and two calls in two threads.
+// (progress, cancel), the options' errors, and two calls in two threads (from B-Reps, and from
+// files to the bytes written).
 #include "hexembed/pipeline/mesh_model.hpp"
 
 #include "expect_error.hpp"
@@ -13,6 +14,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 #include <atomic>
 #include <cmath>
 #include <numeric>
@@ -225,6 +230,36 @@ TEST(MeshModel, TwoCallsInTwoThreadsGiveWhatEachGivesAlone) {
   EXPECT_EQ(threaded_bracket.mesh.nodes, alone_bracket.mesh.nodes);
   EXPECT_EQ(threaded_bracket.mesh.hexes, alone_bracket.mesh.hexes);
   EXPECT_EQ(threaded_bracket.quality.min_scaled_jacobian, alone_bracket.quality.min_scaled_jacobian);
+}
+
+std::string file_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(MeshModel, TwoFilesMeshedInTwoThreadsWriteTheBytesTheyWriteOneAfterTheOther) {
+  // Re-entrancy from the file on (what the Python module relies on): two STEP files imported by
+  // OpenCASCADE, meshed to the final stage and written as MSH, at once in two threads of one
+  // process, give the files that the same calls give one after the other.
+  const auto dir = test::temp_dir("mesh_model_threads");
+  write_generated_step("lbracket", dir / "lbracket.step");
+  write_generated_step("box", dir / "box.step");
+  auto mesh_to = [&](const char* model, std::int64_t cells, const std::string& out) {
+    const MeshResult r = mesh_model(dir / (std::string(model) + ".step"), with_cells(cells));
+    ASSERT_TRUE(r.ok) << model;
+    write_mesh(r.mesh, dir / out, result_write_options(r, false));
+  };
+  mesh_to("lbracket", 12, "bracket_alone.msh");
+  mesh_to("box", 10, "box_alone.msh");
+  std::thread t1([&] { mesh_to("lbracket", 12, "bracket_threaded.msh"); });
+  std::thread t2([&] { mesh_to("box", 10, "box_threaded.msh"); });
+  t1.join();
+  t2.join();
+  const std::string bracket = file_bytes(dir / "bracket_alone.msh"), box = file_bytes(dir / "box_alone.msh");
+  EXPECT_GT(bracket.size(), 1000u);
+  EXPECT_GT(box.size(), 1000u);
+  EXPECT_TRUE(file_bytes(dir / "bracket_threaded.msh") == bracket) << "the bracket's MSH differs when threaded";
+  EXPECT_TRUE(file_bytes(dir / "box_threaded.msh") == box) << "the box's MSH differs when threaded";
 }
 
 TEST(ResultWriteOptions, QualityArraysForTheVtuWithInfinitiesWrittenAs1e30) {
