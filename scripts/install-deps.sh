@@ -8,6 +8,8 @@ packages=(
   libocct-ocaf-dev libocct-visualization-dev libocct-data-exchange-dev
   libembree-dev libexodusii-dev libeigen3-dev libtbb-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the sanitizer tier and the fuzzing campaigns (scripts/test-sanitizers.sh, scripts/fuzz.sh)
+  clang-14 libclang-rt-14-dev
   # test oracles (never linked): gmsh's Python module, numpy, scipy, netCDF4, meshio
   gmsh python3-gmsh python3-numpy python3-scipy python3-netcdf4 python3-meshio
 )

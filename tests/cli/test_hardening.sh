@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # The in-between inputs as a user meets them: `hexembed info` reports a self-intersecting mesh
 # (exit 0, the count, the first point and the shells there; JSON too) and a clean one; with
-# --overlaps subtract it lists the resolved pair of an interfering assembly with its volume; faces of
-# a box exported apart by 1e-4 of its size (a STEP face model) sew and mesh, and the mesh checks.
+# --overlaps subtract it lists the resolved pair of an interfering assembly with its volume, and two
+# boxes overlapping by a tenth of their size mesh and pass hexcheck against the subtracted assembly
+# (written as STEP here); faces of a box exported apart by 1e-4 of its size (a STEP face model) sew
+# and mesh, and the mesh checks against the box (the IGES case is tests/unit/cad/test_sewing.cpp:
+# gmsh writes no IGES).
 # The failing cases (exit 2, one line) are rows of test_bad_input.sh's table.
 source "$(dirname "$0")/lib.sh"
 
@@ -54,6 +57,13 @@ for k in range(3):
             q = [u, v]; q.insert(k, side); return tuple(q)
         rect([put(0, 0), put(L, 0), put(L, L), put(0, L)])
 occ.synchronize(); gmsh.write(d + "/gapped_faces.step")
+# What the gapped faces stand for, and the overlapping pair as --overlaps subtract resolves it (the
+# first solid keeps the overlap, the second is cut by it; one shared interface), for hexcheck.
+gmsh.clear(); occ.addBox(0, 0, 0, L, L, L); occ.synchronize(); gmsh.write(d + "/box10.step")
+gmsh.clear()
+a = occ.addBox(0, 0, 0, 1, 1, 1); b = occ.addBox(0.9, 0.3, 0, 1, 1, 1)
+cut, _ = occ.cut([(3, b)], [(3, a)], removeTool=False)
+occ.fragment([(3, a)], cut); occ.synchronize(); gmsh.write(d + "/subtracted.step")
 gmsh.finalize()
 PY
   "$HEXEMBED" info "$WORK/overlap.step" --overlaps subtract >"$WORK/info" 2>"$WORK/err" && pass \
@@ -65,8 +75,22 @@ PY
     "$WORK/info.json" && pass || fail "info --json lacks the resolved pair kept by solid 2: $(head -c 800 "$WORK/info.json")"
 
   mkdir -p "$WORK/o"
+  hexcheck() {  # MESH MODEL: the independent checker at the final stage's thresholds, when it can run
+    if [ -n "$SHARED" ] && [ -f "$SHARED/tools/hexcheck.py" ] && /usr/bin/python3 -c 'import gmsh, numpy, scipy' 2>/dev/null; then
+      /usr/bin/python3 "$SHARED/tools/hexcheck.py" "$1" --cad "$2" --min-sj 0.2 --max-dist-cells 0.05 >"$WORK/hc" 2>&1 \
+        && pass || fail "hexcheck rejects $1 against $2: $(tail -n 5 "$WORK/hc")"
+    else
+      echo "skip: hexcheck of $1 (../shared/tools/hexcheck.py or numpy/scipy absent)"
+    fi
+  }
+  # Two boxes overlapping by a tenth of their size: --overlaps subtract meshes them, and the mesh is
+  # the subtracted assembly's.
+  "$HEXEMBED" mesh "$WORK/overlap.step" --overlaps subtract -o "$WORK/o/overlap.msh" --cells 20 -q 2>"$WORK/err" && pass \
+    || fail "the overlapping boxes do not mesh with --overlaps subtract: $(cat "$WORK/err")"
+  [ -s "$WORK/o/overlap.msh" ] && hexcheck "$WORK/o/overlap.msh" "$WORK/subtracted.step"
   "$HEXEMBED" mesh "$WORK/gapped_faces.step" -o "$WORK/o/box.msh" --cells 8 -q 2>"$WORK/err" && pass \
     || fail "the gapped box does not mesh: $(cat "$WORK/err")"
+  [ -s "$WORK/o/box.msh" ] && hexcheck "$WORK/o/box.msh" "$WORK/box10.step"
   "$HEXEMBED" info "$WORK/gapped_faces.step" | grep -q "^warning  *sewed 6 STEP faces into 1 solid(s) at tolerance 0.00173 (0.0001 of the diagonal" \
     && pass || fail "info does not name the sewing tolerance: $("$HEXEMBED" info "$WORK/gapped_faces.step" 2>&1)"
   "$HEXEMBED" check "$WORK/o/box.msh" | grep -q '^PASS' && pass || fail "hexembed check rejects the gapped box's mesh"
