@@ -18,5 +18,11 @@ built=$(date +%s)
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$PWD/scripts/ubsan.supp"
-ctest --test-dir build-sanitize --output-on-failure -j "$jobs" --timeout 900 -L 'unit|cli|fuzz' "$@"
+# The time budget (the whole CI under ~20 minutes on 2 cores): left out are the two unit tests that
+# take minutes under the sanitizers (214 s and 149 s of the tier's ~600 s on 2 cores: both smooth a
+# mesh left inverted twice, through code the other completion tests run too). Set
+# HEXEMBED_SANITIZE_ALL=1 to run them as well.
+exclude='^(Complete\.HexesLeftInvertedGetASecondAttemptWithTheGuardedRelaxation|MeshModel\.HexesLeftInvertedAreReportedRegionByRegion)$'
+[ -n "${HEXEMBED_SANITIZE_ALL:-}" ] && exclude='^$'
+ctest --test-dir build-sanitize --output-on-failure -j "$jobs" --timeout 900 -L 'unit|cli|fuzz' -E "$exclude" "$@"
 echo "sanitizers: build $((built - start)) s, tests $(($(date +%s) - built)) s"

@@ -140,6 +140,10 @@ while IFS='|' read -r name code must cond args; do
     continue
   fi
   eval "set -- $args"
+  if [[ "$cond" == vmem=* ]] && [ -n "${ASAN_OPTIONS:-}" ]; then
+    echo "skip: $name (AddressSanitizer reserves more address space than ulimit -v allows)"
+    continue
+  fi
   if [[ "$cond" == vmem=* ]]; then
     ( failures=0; ulimit -v "${cond#vmem=}"; expect_exit "$code" "$name" "$must" "$@"; exit $failures )
     [ $? -eq 0 ] && pass || failures=$((failures + 1))

@@ -18,6 +18,16 @@ interrupt() {
   "$HEXEMBED" mesh "$MODEL" -o "$WORK/out/m.msh" -o "$WORK/out/m.vtu" --report "$WORK/out/r.json" --cells 160 -q \
     >"$WORK/stdout" 2>"$WORK/stderr" &
   local pid=$!
+  # From the moment hexembed catches the signal (its handlers are installed once the options are
+  # parsed; before that the default action would end it without a word).
+  local bit=16384 i
+  [ "$sig" = INT ] && bit=2
+  for i in $(seq 400); do
+    local mask
+    mask=$(awk '/^SigCgt/ { print $2 }' "/proc/$pid/status" 2>/dev/null)
+    [ -n "$mask" ] && (( (16#$mask & bit) != 0 )) && break
+    sleep 0.05
+  done
   sleep "$after"
   kill -s "$sig" "$pid"
   local t0 rc
