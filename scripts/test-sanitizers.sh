@@ -18,11 +18,14 @@ built=$(date +%s)
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$PWD/scripts/ubsan.supp"
-# The time budget (the whole CI under ~20 minutes on 2 cores): left out are the two unit tests that
-# take minutes under the sanitizers (214 s and 149 s of the tier's ~600 s on 2 cores: both smooth a
-# mesh left inverted twice, through code the other completion tests run too). Set
-# HEXEMBED_SANITIZE_ALL=1 to run them as well.
-exclude='^(Complete\.HexesLeftInvertedGetASecondAttemptWithTheGuardedRelaxation|MeshModel\.HexesLeftInvertedAreReportedRegionByRegion)$'
+# The time budget (the whole CI under ~20 minutes on 2 cores): the full tier took 2029 test-seconds
+# under the sanitizers (1166 s on 2 loaded cores). Left out are the tests of 10 s or more whose code
+# other, smaller tests run too: cli.test_mesh (295 s: the normal tier's end-to-end run of the
+# bracket in four formats), the final mesh of pyramid4 and cshape (342 s, 14 s), the two meshes left
+# inverted twice (214 s, 149 s), three smoothing sweeps tests and the guarded relaxation (85 s), the
+# comparison with hexcheck (27 s). Kept: every other unit test, the other cli tests (bad input, hardening,
+# interruption, usage) and every fuzz replay. HEXEMBED_SANITIZE_ALL=1 runs all of them.
+exclude='^(cli\.test_mesh|Generated/CompleteModel\.FinalMeshIsEquivalentOnTheGeometryAndValid/"(pyramid4|cshape)"|Complete\.HexesLeftInvertedGetASecondAttemptWithTheGuardedRelaxation|MeshModel\.HexesLeftInvertedAreReportedRegionByRegion|Smooth\.(NoHexEdgeShrinksBelowItsFloor|CurveNodesKeepTheirOrderAndPartOfTheirGap|SameNodesWithOneThread)|Project\.GuardedRelaxationKeepsEveryHexWithinItsAllowance|AgreesWithHexcheck\.SameVerdictAndFigures)$'
 [ -n "${HEXEMBED_SANITIZE_ALL:-}" ] && exclude='^$'
 ctest --test-dir build-sanitize --output-on-failure -j "$jobs" --timeout 900 -L 'unit|cli|fuzz' -E "$exclude" "$@"
 echo "sanitizers: build $((built - start)) s, tests $(($(date +%s) - built)) s"
