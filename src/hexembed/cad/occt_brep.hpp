@@ -44,7 +44,8 @@ std::mutex& exchange_mutex();
 /// its readers or algorithms on damaged data (a null entity in a garbled STEP file) becomes a
 /// Standard_Failure caught by the try/catch blocks OpenCASCADE places around each transfer, rather
 /// than killing the process. The process's previous handlers are restored when the last guard (of
-/// any thread) ends. Floating-point traps are not enabled.
+/// any thread) ends. Floating-point traps are not enabled. SIGINT, SIGTERM, SIGHUP and SIGQUIT are
+/// left as the process had them (OpenCASCADE would swallow a SIGINT as a Ctrl-Break flag).
 class SignalGuard {
  public:
   SignalGuard();

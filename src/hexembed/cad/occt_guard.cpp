@@ -23,6 +23,9 @@ namespace {
 constexpr std::array<int, 10> kGuardedSignals = {SIGFPE, SIGSEGV, SIGBUS, SIGILL, SIGHUP,
                                                  SIGINT, SIGQUIT, SIGSYS, SIGTERM, SIGABRT};
 
+/// Signals that ask the process to stop (a terminal, a job scheduler), not faults of the code.
+bool is_stop_signal(int sig) { return sig == SIGINT || sig == SIGTERM || sig == SIGHUP || sig == SIGQUIT; }
+
 struct SignalState {
   std::mutex mutex;
   int users = 0;
@@ -44,6 +47,11 @@ SignalGuard::SignalGuard() {
   for (std::size_t i = 0; i < kGuardedSignals.size(); ++i) sigaction(kGuardedSignals[i], nullptr, &st.saved[i]);
   st.saved_mode = OSD::SignalMode();
   OSD::SetSignal(OSD_SignalMode_Set, Standard_False);
+  // The signals that ask the process to stop stay the process's: OpenCASCADE's handler would take a
+  // SIGINT as a Ctrl-Break flag that nobody reads (the run went on to the end, output written), so
+  // the caller's handler (the CLI's run limits) or the default action is put back for them.
+  for (std::size_t i = 0; i < kGuardedSignals.size(); ++i)
+    if (is_stop_signal(kGuardedSignals[i])) sigaction(kGuardedSignals[i], &st.saved[i], nullptr);
 }
 
 SignalGuard::~SignalGuard() {
