@@ -124,8 +124,8 @@ int main(int argc, char** argv) {
   m->add_flag("--write-failed", mesh.write_failed, "Write the mesh even when embedding failed (to inspect it)");
   add_overlap_options(*m, mesh.overlaps, mesh.overlap_priority);
   m->add_option("--time-limit", mesh.time_limit,
-                 "Stop after this many seconds: exit 1 naming the stage reached, nothing written (SIGINT and "
-                 "SIGTERM stop the run the same way, exit 130 and 143)")
+                "Stop after this many seconds: exit 1 naming the stage reached, nothing written (SIGINT and "
+                "SIGTERM stop the run the same way, exit 130 and 143)")
       ->check(kPositive);
 
   // --- info ---------------------------------------------------------------------------------------
@@ -151,8 +151,8 @@ int main(int argc, char** argv) {
   // that a subcommand is required.
   if (argc > 1 && argv[1][0] != '-' &&
       app.get_subcommands([&](const CLI::App* sub) { return sub->check_name(argv[1]); }).empty())
-    return error_line(fmt::format("unknown subcommand '{}' (expected mesh, info or check; see hexembed --help)", argv[1]),
-                      2);
+    return error_line(
+        fmt::format("unknown subcommand '{}' (expected mesh, info or check; see hexembed --help)", argv[1]), 2);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

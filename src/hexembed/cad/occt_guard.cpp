@@ -20,7 +20,7 @@ namespace {
 
 /// The signals OSD::SetSignal installs handlers for on Linux (plus the usual suspects): saved and
 /// restored around the guarded region.
-constexpr std::array<int, 10> kGuardedSignals = {SIGFPE, SIGSEGV, SIGBUS, SIGILL, SIGHUP,
+constexpr std::array<int, 10> kGuardedSignals = {SIGFPE, SIGSEGV, SIGBUS, SIGILL,  SIGHUP,
                                                  SIGINT, SIGQUIT, SIGSYS, SIGTERM, SIGABRT};
 
 /// Signals that ask the process to stop (a terminal, a job scheduler), not faults of the code.

@@ -22,7 +22,8 @@ Handler handler_of(int sig) {
 }
 
 TEST(SignalGuard, LeavesTheStopSignalsToTheProcessAndRestoresTheFaultSignals) {
-  struct sigaction mine {}, old_int{}, old_term{};
+  struct sigaction mine {
+  }, old_int{}, old_term{};
   mine.sa_handler = test_handler;
   sigemptyset(&mine.sa_mask);
   sigaction(SIGINT, &mine, &old_int);

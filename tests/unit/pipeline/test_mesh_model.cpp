@@ -14,13 +14,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <string>
-#include <atomic>
-#include <cmath>
 #include <numeric>
+#include <string>
 #include <thread>
 
 namespace hexembed {
