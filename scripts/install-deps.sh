@@ -12,6 +12,8 @@ packages=(
   pybind11-dev python3-pybind11 python3-dev python3-numpy
   # the HTML report inlines three.js and Chart.js from these (read when a report is written)
   libjs-three libjs-chart.js
+  # the sanitizer tier and the fuzzing campaigns (scripts/test-sanitizers.sh, scripts/fuzz.sh)
+  clang-14 libclang-rt-14-dev
   # test oracles (never linked): gmsh's Python module, numpy, scipy, netCDF4, meshio
   gmsh python3-gmsh python3-scipy python3-netcdf4 python3-meshio
   # real clients in the suite: CalculiX solves the INP decks, ParaView reads .exo/.vtu, Chromium opens the report

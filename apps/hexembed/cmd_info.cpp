@@ -72,6 +72,16 @@ nlohmann::json info_json(const std::string& input, const ModelInfo& info) {
                            {"where", point_json(small.where)},
                            {"between", {entity_str(small.a), entity_str(small.b)}}};
   j["largest_vertex_valence"] = {{"valence", stats.max_vertex_valence}, {"vertex", stats.max_valence_vertex}};
+  if (in.self_intersections >= 0) {
+    j["self_intersections"] = {{"crossing_pairs", in.self_intersections}};
+    if (in.self_intersections > 0)
+      j["self_intersections"].update(
+          {{"first", point_json(in.first_self_intersection)}, {"where", in.self_intersection_place}});
+  }
+  std::vector<nlohmann::json> resolved;
+  for (const ResolvedOverlap& r : in.resolved_overlaps)
+    resolved.push_back({{"kept", r.kept}, {"cut", r.cut}, {"volume", r.volume}, {"where", point_json(r.where)}});
+  if (!resolved.empty()) j["resolved_overlaps"] = resolved;
   j["warnings"] = in.warnings;
   std::vector<nlohmann::json> predicted;
   for (const PredictedProblem& p : info.predicted) {
@@ -151,6 +161,10 @@ std::string info_text(const std::string& input, const ModelInfo& info) {
   } else {
     out += "largest valence   - (no vertices)\n";
   }
+  if (in.self_intersections == 0) out += "self-intersection none (no two triangles cross)\n";
+  if (in.self_intersections > 0)
+    out += fmt::format("self-intersection {} pairs of triangles cross, the first at {} {} (hexembed mesh refuses it)\n",
+                       in.self_intersections, point_str(in.first_self_intersection), in.self_intersection_place);
   for (const auto& w : in.warnings) out += fmt::format("warning           {}\n", w);
   for (const PredictedProblem& p : info.predicted)
     out += fmt::format("predicted         {}: {}\n", entity_str(p.entity), p.reason);
@@ -163,6 +177,9 @@ std::string info_text(const std::string& input, const ModelInfo& info) {
 int run_info(const InfoCommand& cmd, const CommonOptions& /*common*/) {
   ImportOptions io;
   io.feature_angle_deg = cmd.feature_angle;
+  io.self_intersections = SelfIntersectionPolicy::Report;
+  io.overlaps = cmd.overlaps == "subtract" ? OverlapPolicy::Subtract : OverlapPolicy::Error;
+  io.overlap_priority = cmd.overlap_priority;
   const ModelInfo info = model_info(cmd.input, io);
   if (cmd.json)
     std::puts(info_json(cmd.input, info).dump(2).c_str());

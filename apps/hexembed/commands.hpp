@@ -30,6 +30,9 @@ struct MeshCommand {
   bool binary = false;
   std::string report;
   bool write_failed = false;  ///< also write the mesh when embedding failed (for inspection)
+  double time_limit = 0.0;    ///< seconds; 0 = none (run_limits.hpp)
+  std::string overlaps = "error";             ///< error | subtract (ImportOptions::overlaps)
+  std::vector<std::string> overlap_priority;  ///< solid names keeping overlaps, first first
 };
 
 /// `hexembed info INPUT`.
@@ -37,6 +40,8 @@ struct InfoCommand {
   std::string input;
   bool json = false;
   double feature_angle = 30.0;
+  std::string overlaps = "error";             ///< error | subtract (ImportOptions::overlaps)
+  std::vector<std::string> overlap_priority;  ///< solid names keeping overlaps, first first
 };
 
 /// `hexembed check MESH [--cad MODEL]`.

@@ -35,6 +35,19 @@ const CLI::Validator kPositive(
     },
     "POSITIVE");
 
+/// --overlaps and --overlap-priority (CAD assemblies whose solids interfere).
+void add_overlap_options(CLI::App& sub, std::string& overlaps, std::vector<std::string>& priority) {
+  auto* o = sub.add_option("--overlaps", overlaps,
+                           "CAD assemblies whose solids overlap: error, or subtract (the overlap stays with one "
+                           "solid, the other is cut by it)")
+                ->check(CLI::IsMember({"error", "subtract"}))
+                ->capture_default_str();
+  sub.add_option("--overlap-priority", priority,
+                 "With --overlaps subtract: solid names that keep the overlaps, first first (default: file order)")
+      ->delimiter(',')
+      ->needs(o);
+}
+
 int error_line(const std::string& what, int code) {
   std::fputs(fmt::format("hexembed: error: {}\n", what).c_str(), stderr);
   return code;
@@ -123,6 +136,11 @@ int main(int argc, char** argv) {
                 "Write a report: R.json (stage times, counts, peak memory, diagnostics) or R.html (one page: a 3D "
                 "view, the quality histogram, the entity table, the diagnostics marked)");
   m->add_flag("--write-failed", mesh.write_failed, "Write the mesh even when embedding failed (to inspect it)");
+  add_overlap_options(*m, mesh.overlaps, mesh.overlap_priority);
+  m->add_option("--time-limit", mesh.time_limit,
+                "Stop after this many seconds: exit 1 naming the stage reached, nothing written (SIGINT and "
+                "SIGTERM stop the run the same way, exit 130 and 143)")
+      ->check(kPositive);
 
   // --- info ---------------------------------------------------------------------------------------
   InfoCommand info;
@@ -131,6 +149,7 @@ int main(int argc, char** argv) {
   i->add_flag("--json", info.json, "Print JSON instead of text");
   i->add_option("--feature-angle", info.feature_angle, "Triangle meshes: feature angle in degrees")
       ->check(CLI::Range(0.0, 180.0));
+  add_overlap_options(*i, info.overlaps, info.overlap_priority);
 
   // --- check --------------------------------------------------------------------------------------
   CheckCommand check;
@@ -142,6 +161,12 @@ int main(int argc, char** argv) {
   c->add_option("--max-dist-cells", check.max_dist_cells, "Fail when an owned node is farther from its entity");
   c->add_flag("--json", check.json, "Also print the figures as JSON");
 
+  // A first word that is neither an option nor a subcommand ("hexembed mesch"): CLI11 would only say
+  // that a subcommand is required.
+  if (argc > 1 && argv[1][0] != '-' &&
+      app.get_subcommands([&](const CLI::App* sub) { return sub->check_name(argv[1]); }).empty())
+    return error_line(
+        fmt::format("unknown subcommand '{}' (expected mesh, info or check; see hexembed --help)", argv[1]), 2);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

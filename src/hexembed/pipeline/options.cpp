@@ -85,6 +85,8 @@ ImportOptions import_options(const MeshOptions& options, ProgressFn progress) {
   io.cells = options.cells;
   io.deflection = options.deflection;
   io.feature_angle_deg = options.feature_angle_deg;
+  io.overlaps = options.overlaps;
+  io.overlap_priority = options.overlap_priority;
   io.progress = std::move(progress);
   return io;
 }

@@ -13,6 +13,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace hexembed {
 
@@ -75,6 +76,9 @@ struct MeshOptions {
   std::int64_t hex_budget = 1'500'000;
   int max_refinement_levels = 6;  ///< levels of 3-refinement below the base cell (27 hexes each)
   int refinement_rounds = 3;      ///< refine-and-embed-again rounds where the embedding fails
+  /// CAD assemblies whose solids overlap: an input error, or cut (cad/import.hpp: ImportOptions::overlaps).
+  OverlapPolicy overlaps = OverlapPolicy::Error;
+  std::vector<std::string> overlap_priority;  ///< solid names that keep the overlaps, first first
   /// The file the B-Rep was imported from (set by the `mesh_model` overload that takes a path). When
   /// it is a CAD file, the final stage re-tessellates it finer for the projection (with
   /// `import_options`); it also names the model in messages and is the report's "input".
@@ -114,7 +118,7 @@ PillowMode parse_pillow(std::string_view name);
 /// rounds. `mesh_model` calls it first.
 void validate_mesh_options(const MeshOptions& options);
 
-/// The import options that go with `options` (cell size, cells, deflection, feature angle), with
+/// The import options that go with `options` (cell size, cells, deflection, feature angle, overlaps), with
 /// `progress` as their hook: what the `mesh_model` overload with a path imports with, and what the
 /// finer tessellation for projection starts from.
 ImportOptions import_options(const MeshOptions& options, ProgressFn progress = {});
