@@ -6,7 +6,6 @@ import signal
 import subprocess
 import sys
 import threading
-import time
 import unittest
 
 import numpy as np
@@ -46,16 +45,21 @@ class Hooks(unittest.TestCase):
 
     def test_ctrl_c(self):
         """SIGINT during a run stops it with KeyboardInterrupt (the hooks let Python handle signals)."""
+        # The signal is sent once the run reports its embedding (past the import), on a mesh that
+        # takes seconds more to finish.
         child = ("import sys, hexembed\n"
-                 "print('start', flush=True)\n"
+                 "seen = []\n"
+                 "def progress(stage, f):\n"
+                 "    if stage.startswith('embed') and not seen:\n"
+                 "        seen.append(stage)\n"
+                 "        print('embedding', flush=True)\n"
                  "try:\n"
-                 "    hexembed.mesh(sys.argv[1], cells=20)\n"
+                 "    hexembed.mesh(sys.argv[1], cells=60, progress=progress)\n"
                  "    print('finished')\n"
                  "except KeyboardInterrupt:\n"
                  "    print('interrupted')\n")
         p = subprocess.Popen([sys.executable, "-c", child, support.PYRAMID], stdout=subprocess.PIPE, text=True)
-        self.assertEqual(p.stdout.readline().strip(), "start")
-        time.sleep(0.5)
+        self.assertEqual(p.stdout.readline().strip(), "embedding")
         p.send_signal(signal.SIGINT)
         out, _ = p.communicate(timeout=60)
         self.assertEqual(out.strip(), "interrupted")

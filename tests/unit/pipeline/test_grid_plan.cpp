@@ -33,6 +33,13 @@ MeshOptions budget(std::int64_t hexes) {
   return o;
 }
 
+/// A coarse base (the cshape's slot, 0.2 wide, wants cells of 0.2 down from it) within 20000 hexes.
+MeshOptions coarse_base() {
+  MeshOptions o = budget(20000);
+  o.max_cell_size = 1.0;
+  return o;
+}
+
 TEST(WantsEnrichment, OnlyWhereTheUniformRuleExceedsTheBudgetOrTheOptionsAskForIt) {
   const Planned m("cshape");
   const double h = std::min(0.5 * m.stats.smallest_feature.size, m.stats.box.size().maxCoeff() / 20.0);
@@ -64,12 +71,13 @@ TEST(WantsEnrichment, OnlyWhereTheUniformRuleExceedsTheBudgetOrTheOptionsAskForI
 
 TEST(PlanAdaptiveGrid, StaysWithinTheBudgetAndReportsTheUniformGridCapturingTheSameFeatures) {
   const Planned m("cshape");
-  const MeshOptions o = budget(4000);
+  const MeshOptions o = coarse_base();
   const GridPlan plan = plan_grid(m.query, m.stats, o, m.input);
   ASSERT_TRUE(plan.adaptive);
   const AdaptivePlan& a = *plan.adaptive;
   EXPECT_DOUBLE_EQ(plan.first.cell_size, a.base_cell) << "placement 0 takes the adaptive grid's base cell";
-  EXPECT_LE(a.estimated_hexes, 4000.0);
+  EXPECT_LT(a.smallest_cell, a.base_cell) << "refined";
+  EXPECT_LE(a.estimated_hexes, 20000.0);
   EXPECT_GT(a.estimated_hexes, 0.0);
   EXPECT_LE(a.smallest_cell, a.base_cell);
   EXPECT_GE(a.smallest_cell, a.finest_wanted * (1 - 1e-9)) << "never finer than the field asks";
@@ -116,7 +124,7 @@ TEST(PlanGrid, InfoAndMeshPlanTheSameGrid) {
 
 TEST(MeshModelOnThePlannedGrid, IsRefinedVerifiedAndNearTheEstimate) {
   const BRep b = generate_model("cshape");
-  MeshOptions o = budget(4000);
+  MeshOptions o = coarse_base();
   o.stage = MeshStage::Base;
   const MeshResult r = mesh_model(b, o);
   ASSERT_TRUE(r.ok) << "the adaptive base mesh is verified topologically equivalent";

@@ -117,10 +117,7 @@ TEST(MeshModel, AValence7VertexIsPillowedAndTheMeshIsEquivalent) {
   int ends = 0;
   for (const auto& e : r.mesh.lines) ends += (e[0] == node) + (e[1] == node);
   EXPECT_EQ(ends, 7);
-  // And the final stage on it.
-  const MeshResult f = mesh_model(b, with_cells(20));
-  EXPECT_TRUE(f.ok);
-  EXPECT_EQ(f.quality.inverted, 0);
+  // The final stage on it: the corpus tier (FinalPaperModel, pyramid7 with hexcheck).
 }
 
 TEST(MeshModel, AFailedEmbeddingIsDiagnosedByEntityAndNotCompleted) {
