@@ -41,7 +41,6 @@ double embed_seconds(const MeshResult& r) {
   return s;
 }
 
-
 struct Row {
   std::string name;
   std::size_t adaptive_hexes = 0;
@@ -108,22 +107,24 @@ int main(int argc, char** argv) {
       files.push_back(shared / "models" / "visible" / name);
   std::vector<fs::path> present;
   for (const fs::path& f : files)
-    if (fs::exists(f)) present.push_back(f);
-    else std::printf("bench_enrich: %s absent (skipped)\n", f.c_str());
+    if (fs::exists(f))
+      present.push_back(f);
+    else
+      std::printf("bench_enrich: %s absent (skipped)\n", f.c_str());
   if (present.empty()) return 0;
   std::printf(
       "| model | adaptive hexes | cells (base .. smallest) | rounds | verified | uniform hexes at smallest | ratio | "
-      "adaptive embed s | uniform embed s (measured at cell, hexes, verified) | uniform embed s at smallest (scaled) |\n");
+      "adaptive embed s | uniform embed s (measured at cell, hexes, verified) | uniform embed s at smallest (scaled) "
+      "|\n");
   std::printf("|---|---:|---|---:|---|---:|---:|---:|---|---:|\n");
   for (const fs::path& f : present) {
     try {
       const Row r = run_model(f, uniform_cells);
-      std::printf("| %s | %zu | %.4g .. %.4g | %d | %s | %.3g | %.1f | %.1f | %.1f (%.4g, %zu, %s) | %.0f |\n",
-                  r.name.c_str(), r.adaptive_hexes, r.base_cell, r.smallest_cell, r.rounds,
-                  r.adaptive_ok ? "yes" : "no", r.capturing_hexes,
-                  r.capturing_hexes / static_cast<double>(std::max<std::size_t>(1, r.adaptive_hexes)),
-                  r.adaptive_embed_s, r.uniform_embed_s, r.uniform_cell, r.uniform_hexes, r.uniform_ok ? "yes" : "no",
-                  r.scaled_embed_s);
+      std::printf(
+          "| %s | %zu | %.4g .. %.4g | %d | %s | %.3g | %.1f | %.1f | %.1f (%.4g, %zu, %s) | %.0f |\n", r.name.c_str(),
+          r.adaptive_hexes, r.base_cell, r.smallest_cell, r.rounds, r.adaptive_ok ? "yes" : "no", r.capturing_hexes,
+          r.capturing_hexes / static_cast<double>(std::max<std::size_t>(1, r.adaptive_hexes)), r.adaptive_embed_s,
+          r.uniform_embed_s, r.uniform_cell, r.uniform_hexes, r.uniform_ok ? "yes" : "no", r.scaled_embed_s);
     } catch (const std::exception& e) {
       std::printf("| %s | error: %s |\n", f.filename().c_str(), e.what());
     }

@@ -44,9 +44,16 @@ inline constexpr std::array<std::array<int, 2>, 12> kHexLocalEdges = {
 class AdaptiveGrid {
  public:
   /// Which template a cell comes from: the leaf itself, or one of the hexes of an EDGE (1 -> 5), FACE
-  /// (1 -> 13), CORNER (1 -> 9) or COMPOSITE (1 -> 23..67) transition template, or of a PILLOW (1 -> 7, valence enrichment) (the values of
-  /// TemplateKind).
-  enum class CellKind : std::uint8_t { Regular, EdgeTemplate, FaceTemplate, CornerTemplate, CompositeTemplate, PillowTemplate };
+  /// (1 -> 13), CORNER (1 -> 9) or COMPOSITE (1 -> 23..67) transition template, or of a PILLOW (1 -> 7, valence
+  /// enrichment) (the values of TemplateKind).
+  enum class CellKind : std::uint8_t {
+    Regular,
+    EdgeTemplate,
+    FaceTemplate,
+    CornerTemplate,
+    CompositeTemplate,
+    PillowTemplate
+  };
 
   AdaptiveGrid() = default;
 

@@ -33,7 +33,7 @@ struct Enrichment {
   AdaptiveGridOptions grid;  ///< levels, grading, hex limit
   /// Valence enrichment: vertices (model units) whose nodes the grid pillows (grid_plan.hpp).
   std::vector<Vec3> pillow_points;
-  int rounds = 3;            ///< refine-and-embed-again rounds
+  int rounds = 3;  ///< refine-and-embed-again rounds
 };
 
 /// What the attempts of one `mesh_model` call share: the model, its query, the options, one hook
@@ -84,13 +84,13 @@ class MeshRun {
 
 /// One grid placement's result.
 struct PlacementAttempt {
-  int placement = 0;                         ///< which placement (placements.hpp)
-  Grid grid;                                 ///< the placement's grid (the base grid of an adaptive one)
+  int placement = 0;                             ///< which placement (placements.hpp)
+  Grid grid;                                     ///< the placement's grid (the base grid of an adaptive one)
   std::shared_ptr<const AdaptiveGrid> adaptive;  ///< the adaptive grid the mesh was made on (enrichment), else null
   int refinement_rounds = 0;                     ///< embeddings run on adaptive grids (0: uniform)
-  bool centred = false;                      ///< the grid is centred on the model's box (no plane points)
-  EmbedReport embedding;                     ///< the base grid's per-entity failures (none for a baseline)
-  HexMesh mesh;                              ///< the base mesh, or the completed one once completed
+  bool centred = false;                          ///< the grid is centred on the model's box (no plane points)
+  EmbedReport embedding;                         ///< the base grid's per-entity failures (none for a baseline)
+  HexMesh mesh;                                  ///< the base mesh, or the completed one once completed
   VerifyReport verify;                       ///< the verifier's findings on `mesh` (mesh entity i is B-Rep entity i)
   std::optional<CompleteReport> completion;  ///< set once completed (final stage)
   MeshQuality quality;                       ///< the quality of `mesh`

@@ -113,8 +113,8 @@ struct Descent {
 
 /// From the base grid `base`, one level finer (a third) at a time towards `finest_wanted` while
 /// the field wants it and the estimate stays within `budget`.
-Descent descend(const BRepQuery& query, const Grid& base, const SizeField& field, double finest_wanted,
-                double budget, const AdaptiveGridOptions& options) {
+Descent descend(const BRepQuery& query, const Grid& base, const SizeField& field, double finest_wanted, double budget,
+                const AdaptiveGridOptions& options) {
   Descent d;
   d.smallest_cell = base.spacing();
   d.estimated_hexes = estimated_hexes(query, base, {}, options);

@@ -56,17 +56,15 @@ double estimated_hexes(const BRepQuery& query, const Grid& base, const std::vect
                        const AdaptiveGridOptions& options);
 
 /// Plans the adaptive grid (`pillow_points` set by the caller). With a user cell size or cells and
-/// no `min_cell_size` nothing is refined (the grid only pillows). Otherwise the candidate base cells start at the one that puts a third of the
-/// budget in the model and at most a budget of cells in the model's box (every cell of an adaptive
-/// grid is stored, outside ones too), within the feature rule, and grow by sqrt(3) up to 20 cells
-/// along the longest side; `cell_size`, `cells` or `max_cell_size` set the only candidate. The size
-/// field is measured once, down to the deepest level below the finest candidate (and
-/// `min_cell_size`). From each base cell, finest first, the smallest cell descends a level (a
-/// third) at a time towards the finest the field asks for while the estimate stays within
-/// `hex_budget`; the base whose smallest cell is smallest wins (the finer base on a tie), and the
-/// search ends at the first base that reaches what the field asks for. `first` is placement 0's
-/// grid options (its cell size is ignored), `input` the model's grid input. Deterministic. Throws
-/// InvalidInput, Cancelled.
+/// no `min_cell_size` nothing is refined (the grid only pillows). Otherwise the candidate base cells start at the one
+/// that puts a third of the budget in the model and at most a budget of cells in the model's box (every cell of an
+/// adaptive grid is stored, outside ones too), within the feature rule, and grow by sqrt(3) up to 20 cells along the
+/// longest side; `cell_size`, `cells` or `max_cell_size` set the only candidate. The size field is measured once, down
+/// to the deepest level below the finest candidate (and `min_cell_size`). From each base cell, finest first, the
+/// smallest cell descends a level (a third) at a time towards the finest the field asks for while the estimate stays
+/// within `hex_budget`; the base whose smallest cell is smallest wins (the finer base on a tie), and the search ends at
+/// the first base that reaches what the field asks for. `first` is placement 0's grid options (its cell size is
+/// ignored), `input` the model's grid input. Deterministic. Throws InvalidInput, Cancelled.
 AdaptivePlan plan_adaptive_grid(const BRepQuery& query, const BRepStats& stats, const MeshOptions& options,
                                 const GridInput& input, const GridOptions& first);
 

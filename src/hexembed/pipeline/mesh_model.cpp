@@ -103,7 +103,7 @@ MeshResult mesh_imported(const BRep& brep, const MeshOptions& options, RunReport
   // Step 2: the grid (resolution from the options, or chosen from the B-Rep's features).
   run.begin("grid");
   const BRepStats stats = measure_brep(brep, query);  // features: for the resolution and the warnings
-  const GridInput input = grid_input(brep);  // once for all placements
+  const GridInput input = grid_input(brep);           // once for all placements
   GridPlan plan = plan_grid(query, stats, options, input);
   std::optional<ResolutionChoice> resolution = plan.uniform;
   GridOptions first = plan.first;
