@@ -11,32 +11,6 @@ OUT="$WORK/out/m.msh"
 mkdir -p "$IN"
 
 # ---- Triangle meshes: a closed unit cube (12 triangles, outward) and variants ------------------------
-cube_tris() {  # "ax ay az bx by bz cx cy cz" per triangle, cube at (ox, oy, oz) with side s
-  local ox="${1:-0}" oy="${2:-0}" oz="${3:-0}" s="${4:-1}"
-  awk -v ox="$ox" -v oy="$oy" -v oz="$oz" -v s="$s" '{ for (i = 1; i <= 9; i += 3) printf "%g %g %g ", ox + s * $i, oy + s * $(i+1), oz + s * $(i+2); print "" }' <<'T'
-0 0 0  0 1 0  1 1 0
-0 0 0  1 1 0  1 0 0
-0 0 1  1 0 1  1 1 1
-0 0 1  1 1 1  0 1 1
-0 0 0  1 0 0  1 0 1
-0 0 0  1 0 1  0 0 1
-0 1 0  0 1 1  1 1 1
-0 1 0  1 1 1  1 1 0
-0 0 0  0 0 1  0 1 1
-0 0 0  0 1 1  0 1 0
-1 0 0  1 1 0  1 1 1
-1 0 0  1 1 1  1 0 1
-T
-}
-write_stl() {  # "ax ay az bx by bz cx cy cz" lines on stdin -> ASCII STL
-  echo "solid t"
-  while read -r ax ay az bx by bz cx cy cz; do
-    [ -z "$ax" ] && continue
-    printf 'facet normal 0 0 0\nouter loop\nvertex %s %s %s\nvertex %s %s %s\nvertex %s %s %s\nendloop\nendfacet\n' \
-      "$ax" "$ay" "$az" "$bx" "$by" "$bz" "$cx" "$cy" "$cz"
-  done
-  echo "endsolid t"
-}
 write_obj() {  # triangles on stdin -> OBJ, one vertex line per corner
   awk '{ for (i = 1; i <= 9; i += 3) print "v", $i, $(i+1), $(i+2); n += 3; print "f", n - 2, n - 1, n }'
 }

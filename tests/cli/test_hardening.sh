@@ -9,25 +9,8 @@
 # The failing cases (exit 2, one line) are rows of test_bad_input.sh's table.
 source "$(dirname "$0")/lib.sh"
 
-cube() {  # ASCII STL facets of the cube at ($1, $2, $3), side 1
-  awk -v ox="$1" -v oy="$2" -v oz="$3" '{ printf "facet normal 0 0 0\nouter loop\n"; for (i = 1; i <= 9; i += 3) printf "vertex %g %g %g\n", ox + $i, oy + $(i+1), oz + $(i+2); printf "endloop\nendfacet\n" }' <<'T'
-0 0 0  0 1 0  1 1 0
-0 0 0  1 1 0  1 0 0
-0 0 1  1 0 1  1 1 1
-0 0 1  1 1 1  0 1 1
-0 0 0  1 0 0  1 0 1
-0 0 0  1 0 1  0 0 1
-0 1 0  0 1 1  1 1 1
-0 1 0  1 1 1  1 1 0
-0 0 0  0 0 1  0 1 1
-0 0 0  0 1 1  0 1 0
-1 0 0  1 1 0  1 1 1
-1 0 0  1 1 1  1 0 1
-T
-}
-{ echo "solid a"; cube 0 0 0; echo "endsolid a"; } >"$WORK/cube.stl"
-{ echo "solid b"; cube 0 0 0; cube 0.5 0.3 0.2; } >"$WORK/two_shells.stl"
-echo "endsolid b" >>"$WORK/two_shells.stl"
+cube_tris | write_stl >"$WORK/cube.stl"
+{ cube_tris; cube_tris 0.5 0.3 0.2; } | write_stl >"$WORK/two_shells.stl"
 
 "$HEXEMBED" info "$WORK/two_shells.stl" >"$WORK/info" 2>"$WORK/err"
 rc=$?

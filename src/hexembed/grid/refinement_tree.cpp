@@ -428,7 +428,8 @@ void RefinementTreeBuilder::pillow() {
       if (!inside) continue;
       const std::int32_t t = t_.find(level, q);
       if (t_.child_[t] >= 0 || t_.level_[t] != level) continue;
-      if (t_.pattern(t).kind == TemplateKind::Regular) t_.pillowed_.push_back(t);
+      const auto p = classify_marks(t_.marks_[t]);  // its template from the marks: pillowed_ is not sorted yet
+      if (p && p->kind == TemplateKind::Regular) t_.pillowed_.push_back(t);
     }
   }
   std::sort(t_.pillowed_.begin(), t_.pillowed_.end());

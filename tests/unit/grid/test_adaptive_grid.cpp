@@ -277,11 +277,9 @@ TEST(AdaptiveGrid, OneRequestInTheMiddle) {
 
 /// The node of `g` at `p` (which must be one).
 GridIndex node_at(const AdaptiveGrid& g, const Vec3& p) {
-  GridIndex best = 0;
-  for (GridIndex n = 0; n < g.num_nodes(); ++n)
-    if ((g.node_position(n) - p).norm() < (g.node_position(best) - p).norm()) best = n;
-  EXPECT_LT((g.node_position(best) - p).norm(), 1e-12);
-  return best;
+  const GridIndex n = g.nearest_node(p);
+  EXPECT_LT((g.node_position(n) - p).norm(), 1e-12);
+  return n;
 }
 
 TEST(AdaptiveGrid, PillowedLeavesGiveTheirNodeADiagonalEdgeEach) {
