@@ -44,9 +44,11 @@ std::vector<Vec3> valence_points(const BRep& brep) {
 bool wants_enrichment(const MeshOptions& o, const BRepStats& stats, const std::optional<ResolutionChoice>& resolution) {
   if (o.method != MeshMethod::Embed) return false;
   if (o.cell_size > 0 || o.cells > 0) return o.min_cell_size > 0;
+  if (o.min_cell_size > 0 || o.max_cell_size > 0) return true;
+  // A uniform resolution that resolves every feature within the cell budget is kept (today's mesh).
+  if (resolution) return resolution->limited_by_budget;
   const double h = feature_cell(stats);
-  const bool over_budget = std::max(stats.total_volume, 0.0) / (h * h * h) > static_cast<double>(o.hex_budget);
-  return over_budget || (resolution && resolution->limited_by_budget) || o.min_cell_size > 0 || o.max_cell_size > 0;
+  return std::max(stats.total_volume, 0.0) / (h * h * h) > static_cast<double>(o.hex_budget);
 }
 
 AdaptiveGridOptions adaptive_grid_options(const MeshOptions& options, const ProgressFn& hook) {

@@ -18,11 +18,11 @@
 namespace hexembed {
 
 /// Whether the run uses local enrichment: with a cell size or cells only when `min_cell_size` is
-/// set; else when a uniform grid fine enough for the smallest feature (two cells across it, at
-/// least 20 along the longest side) would put more than `hex_budget` hexes in the model (its volume
-/// over the cell's), when the cell budget bounds the uniform resolution, or when a min/max cell
-/// size is given. Never for an in-out baseline. `resolution` is the uniform choice (set unless the
-/// options give a cell size or cells).
+/// set; else when a min/max cell size is given; else, with the uniform choice `resolution` (set
+/// unless the options give a cell size or cells), when the cell budget bounds it (the feature rule
+/// wants smaller cells than the budget allows); without one, when a uniform grid fine enough for
+/// the smallest feature (two cells across it, at least 20 along the longest side) would put more
+/// than `hex_budget` hexes in the model. Never for an in-out baseline.
 bool wants_enrichment(const MeshOptions& options, const BRepStats& stats,
                       const std::optional<ResolutionChoice>& resolution);
 
